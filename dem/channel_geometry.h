@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The multi-trapezium channel: vertical sidewalls given as polylines in the (x, y) plane, a flat
+// base at z = 0, closed end walls at y = 0 and y = L_t (or an axially periodic channel).
+
+#include "parameter_registry.h"
+
+#include <string>
+#include <vector>
+
+namespace ratchet::dem {
+
+struct ChannelParameters {
+  std::string layout = "regular"; ///< regular | staggered | polyline file
+  int sections = 2;               ///< n
+  double section_length = 25.115; ///< L_s [d_s]
+  double lower_width = 14.0;      ///< l_w [d_s]
+  double taper_angle_deg = 60.0;  ///< alpha [degrees], between slanted wall and x
+  double offset = 0.0;            ///< l_o [d_s], staggered layout only
+  double wall_height = 40.0;      ///< sidewall and end-wall height [d_s]
+  bool periodic = false;          ///< axially periodic, no end walls
+  std::string sidewall_file;      ///< polyline file for layout = polyline file
+
+  void declare(ParameterRegistry& r);
+  /// Throws std::invalid_argument naming the parameter, value and allowed range.
+  void validate() const;
+  double upper_width() const; ///< u_w = l_w + 2 L_s cot(alpha)
+};
+
+struct WallSegment {
+  double ax, ay, bx, by; ///< end points
+  double tx, ty, len;    ///< unit tangent and length
+  int va, vb;            ///< vertex ids of the end points (shared by joined segments)
+};
+
+class ChannelGeometry {
+public:
+  explicit ChannelGeometry(const ChannelParameters& p);
+  /// Build from explicit sidewall polylines, each running from y = 0 to y = L_t.
+  ChannelGeometry(std::vector<std::pair<double, double>> left,
+                  std::vector<std::pair<double, double>> right, int sections, double wall_height,
+                  bool periodic);
+
+  const std::vector<WallSegment>& segments() const { return segments_; }
+  double length() const { return length_; }               ///< L_t
+  double section_length() const { return length_ / sections_; } ///< L_s
+  int sections() const { return sections_; }
+  double wall_height() const { return wall_height_; }
+  bool periodic() const { return periodic_; }
+  double x_min() const { return x_min_; }
+  double x_max() const { return x_max_; }
+
+  double left_x(double y) const;  ///< x of the left sidewall at y (right-continuous at steps)
+  double right_x(double y) const; ///< x of the right sidewall at y
+  double width(double y) const { return right_x(y) - left_x(y); }
+  /// Base area between y0 and y1 (exact for polylines).
+  double area(double y0, double y1) const;
+  /// Whether a point of the (x, y) plane lies inside the channel footprint.
+  bool contains(double x, double y) const;
+  /// Minimum distance from (x, y) to any sidewall, end wall or step (diagnostic, slow).
+  double wall_distance(double x, double y) const;
+  /// Wrap an axial coordinate into [0, L_t) for periodic channels; identity otherwise.
+  double wrap(double y) const;
+
+private:
+  void build(std::vector<std::pair<double, double>> left,
+             std::vector<std::pair<double, double>> right);
+  static double polyline_x(const std::vector<std::pair<double, double>>& p, double y);
+
+  std::vector<std::pair<double, double>> left_, right_;
+  std::vector<WallSegment> segments_;
+  double length_ = 0, wall_height_ = 0, x_min_ = 0, x_max_ = 0;
+  int sections_ = 1;
+  bool periodic_ = false;
+};
+
+/// Sawtooth sidewall x(y) = sign * w(y)/2 of a regular channel shifted axially by `shift`,
+/// as polyline vertices over [0, L_t]; steps back to l_w at y = shift + k L_s.
+std::vector<std::pair<double, double>> sawtooth_polyline(double lower_width, double upper_width,
+                                                         double section_length, int sections,
+                                                         double shift, double sign,
+                                                         bool periodic);
+
+/// Read "left x y" / "right x y" lines ('#' starts a comment). Throws on malformed input.
+void read_polyline_file(const std::string& path, std::vector<std::pair<double, double>>& left,
+                        std::vector<std::pair<double, double>>& right);
+
+} // namespace ratchet::dem

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Fine search and contact forces: grain pairs (pair_forces.cc) and grain-wall (wall_forces.cc).
+// Each thread owns a contiguous range of grains; forces on grains of another thread's range go
+// to a thread-private scratch buffer that the owner adds in a fixed order (deterministic).
+
+#include "channel_geometry.h"
+#include "contact_law.h"
+#include "grain_store.h"
+#include "neighbour_list.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ratchet::dem {
+
+/// Contact coefficients per contact type; pair index is species_i + species_j.
+struct ContactTable {
+  ContactCoefficients pair[3];
+  ContactCoefficients wall[2];
+  ContactTable() = default;
+  ContactTable(const ContactParameters& p, const SpeciesParameters& sp);
+};
+
+/// A big-small contact with the big grain above: one term of the interfacial pressure.
+struct InterfaceContact {
+  std::uint32_t small_grain, big_grain;
+  double y, z;       ///< contact point
+  double force_down; ///< vertical force of the big grain on the small one, downward positive
+};
+
+/// Per-thread accumulators and the scratch buffer for forces on other threads' grains.
+struct ThreadScratch {
+  std::vector<double> fx, fy, fz, tx, ty, tz;
+  std::uint32_t lo = 0, hi = 0; ///< touched range [lo, hi) of the scratch buffer
+  double dissipation = 0;       ///< energy dissipated in contacts this step / dt
+  double elastic = 0;           ///< 1/2 k delta^2 summed over contacts
+  double wall_force_x = 0;      ///< sum of wall forces along x (lab-frame wall power / V)
+  double base_force_z = 0;      ///< sum of base-plane forces along z
+  double max_overlap = 0;       ///< largest overlap / diameter of the smaller partner
+  std::uint64_t pair_contacts = 0, wall_contacts = 0;
+  std::vector<InterfaceContact> interface;
+  void resize(std::size_t n);
+  void clear_scratch();
+  void reset_counters();
+};
+
+struct ForceFlags {
+  bool energy = false;   ///< accumulate dissipation and wall power
+  bool pressure = false; ///< record big-on-small interface contacts
+};
+
+/// Pair forces for grains [begin, end) owned by the calling thread.
+void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                         bool periodic, ForceFlags flags, std::uint32_t begin, std::uint32_t end,
+                         ThreadScratch& scratch);
+
+/// Wall and base forces for grains [begin, end); one force per touched wall feature.
+void compute_wall_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                         const ChannelGeometry& geometry, ForceFlags flags, std::uint32_t begin,
+                         std::uint32_t end, ThreadScratch& scratch);
+
+} // namespace ratchet::dem

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// One DEM system: grains, channel, contact law and drive, advanced by velocity Verlet.
+
+#include "channel_geometry.h"
+#include "contact_forces.h"
+#include "contact_law.h"
+#include "grain_store.h"
+#include "neighbour_list.h"
+#include "parameter_registry.h"
+#include "shaking.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace ratchet::dem {
+
+struct IntegrationParameters {
+  double steps_per_collision = 50.0; ///< dt = t_c(small-small) / this
+  double skin = 0.3;                 ///< Verlet skin [d_s]
+  int threads = 0;                   ///< OpenMP threads, 0 = all available
+
+  void declare(ParameterRegistry& r);
+};
+
+/// Cumulative energy flows in the lab frame (the channel moves, the grains see its walls move).
+struct EnergyLedger {
+  double dissipated = 0; ///< in contacts (normal dashpot, clamp, tangential dashpot)
+  double wall_work = 0;  ///< done by the moving base, side and end walls
+  double body_work = 0;  ///< done by the extra axial body forces
+};
+
+/// Wall-clock seconds per pipeline stage.
+struct StageTimes {
+  double broad_search = 0, pair_forces = 0, wall_forces = 0, integration = 0;
+};
+
+class DemSystem {
+public:
+  DemSystem(const SpeciesParameters& species, const ContactParameters& contact,
+            const ChannelGeometry& geometry, const IntegrationParameters& integration,
+            const ShakingParameters& shaking);
+
+  GrainStore& grains() { return grains_; }
+  const GrainStore& grains() const { return grains_; }
+  const ChannelGeometry& geometry() const { return geometry_; }
+  const ContactTable& contact_table() const { return table_; }
+  const SpeciesParameters& species() const { return species_; }
+  const NeighbourList& neighbours() const { return nl_; }
+
+  /// Small-small contact duration t_c = pi/omega (unclamped law), and the time step.
+  double collision_time() const { return collision_time_; }
+  double dt() const { return dt_; }
+  void set_dt(double dt) { dt_ = dt; }
+  int threads() const { return threads_; }
+
+  double time = 0;         ///< simulation time [sqrt(d_s/g)]
+  std::uint64_t steps = 0; ///< steps taken
+  double drive_start = 0;  ///< time at which shaking phase 0 is
+  double gravity = 1.0;    ///< along -z in units of g (tests may switch it off)
+  Drive drive;             ///< channel motion; off while settling
+  EnergyLedger ledger;
+  std::array<std::uint64_t, 2> lost{0, 0}; ///< grains that left the channel, per species
+
+  /// Call after changing grains: rebuild lists and evaluate forces at the current state.
+  void prepare();
+  /// One velocity-Verlet step.
+  void step(ForceFlags flags = {});
+  /// Rebuild neighbour lists now (also sorts the grains in memory).
+  void rebuild();
+  /// Recompute forces at the current state without moving (e.g. to read energies).
+  void evaluate_forces(ForceFlags flags) { compute_forces(flags, false); }
+
+  double drive_time() const { return time - drive_start; }
+  double frame_velocity() const { return drive.velocity(drive_time()); }
+  /// Largest overlap / diameter since the last reset.
+  double max_overlap() const;
+  void reset_max_overlap();
+  std::uint64_t contacts() const; ///< pair + wall contacts in the last force evaluation
+  double base_force() const;      ///< vertical force of the base on the grains, last evaluation
+  double elastic_energy() const;  ///< 1/2 k delta^2 of all contacts, last evaluation with energy
+  /// Interface contacts recorded in the last force evaluation with flags.pressure.
+  std::vector<InterfaceContact> interface_contacts() const;
+  const StageTimes& stage_times() const { return times_; }
+
+private:
+  void compute_forces(ForceFlags flags, bool kick);
+  void remove_lost_grains();
+
+  SpeciesParameters species_;
+  const ChannelGeometry& geometry_;
+  ContactTable table_;
+  GrainStore grains_;
+  NeighbourList nl_;
+  BroadSearch search_;
+  std::vector<ThreadScratch> scratch_;
+  std::array<double, 2> axial_force_{0, 0};
+  double collision_time_ = 0, dt_ = 0, skin_ = 0;
+  int threads_ = 1;
+  StageTimes times_;
+};
+
+} // namespace ratchet::dem

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Interfacial pressure between the big (top) and small (bottom) layers, appendix B of the paper.
+
+#include "contact_forces.h"
+#include "dem_system.h"
+
+#include <vector>
+
+namespace ratchet::dem {
+
+struct PressureProfile {
+  std::vector<double> bin_y;         ///< bin centres
+  std::vector<double> collisional;   ///< P_c per bin
+  std::vector<double> kinetic;       ///< sigma^k_zz per bin
+  std::vector<double> section_mean;  ///< mean P_t per section
+  double gradient = 0;               ///< P' = dP/dy from a linear fit over the sections
+  double scaled_gradient = 0;        ///< P' / (rho A omega^2), rho = rho_s = 1
+  double kappa = 0;                  ///< 1 / scaled gradient
+};
+
+/// Bins of equal axial length, bins_per_section in each section; A_b is the bin's base area.
+PressureProfile measure_interfacial_pressure(const DemSystem& system,
+                                             const std::vector<InterfaceContact>& contacts,
+                                             int bins_per_section);
+
+/// Least-squares slope of y against x.
+double fitted_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+} // namespace ratchet::dem

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Verlet lists with a skin: grain pairs (half list) and, per grain, the walls it may touch.
+// Rebuilt only after some grain has moved half the skin since the last build.
+
+#include "channel_geometry.h"
+#include "grain_store.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ratchet::dem {
+
+constexpr std::int32_t kBaseWall = -1; ///< wall candidate index of the base plane z = 0
+
+struct NeighbourList {
+  double skin = 0.3;
+  // Pair candidates of grain i are pair_j[pair_start[i] .. pair_start[i+1]), all with j > i.
+  std::vector<std::uint32_t> pair_start, pair_j;
+  std::vector<double> pair_shift; ///< periodic only: image shift added to y_j
+  // Wall candidates of grain i: segment index or kBaseWall, with periodic image shift.
+  std::vector<std::uint32_t> wall_start;
+  std::vector<std::int32_t> wall_index;
+  std::vector<double> wall_shift;
+  std::vector<double> x0, y0, z0; ///< positions at the last build
+  /// Thread partition of grains, balanced on pair count: thread t owns [split[t], split[t+1]).
+  std::vector<std::uint32_t> split;
+  std::size_t builds = 0;
+};
+
+/// Cell-list broad search. Sorts the grains by cell (for memory locality), wraps periodic
+/// positions, and fills the lists of candidates within the skin.
+class BroadSearch {
+public:
+  BroadSearch(const ChannelGeometry& geometry, double skin, int threads);
+  void build(GrainStore& g, NeighbourList& nl);
+  double cell_size() const { return cell_; }
+
+private:
+  const ChannelGeometry& geometry_;
+  double skin_;
+  int threads_;
+  double cell_ = 0;
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+};
+
+/// Largest squared displacement since the last build.
+double max_displacement_squared(const GrainStore& g, const NeighbourList& nl);
+
+} // namespace ratchet::dem

@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: MIT
+#include "run.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ratchet::dem {
+
+namespace {
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+} // namespace
+
+void RunParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "run");
+  r.add("cycles", cycles, "cycles", 0.0, 1e7, "Shaking cycles to simulate after settling.");
+  r.add("snapshot interval", snapshot_interval, "cycles", 0.0, 1e7,
+        "Cycles between particle snapshots (HDF5 + XDMF); 0 writes the final state only.");
+  r.add("checkpoint interval", checkpoint_interval, "cycles", 0.0, 1e7,
+        "Cycles between checkpoints for --resume; 0 disables them.");
+  r.add("progress interval", progress_interval, "s", 0.0, 1e6,
+        "Wall seconds between progress lines.");
+}
+
+int TimeSeries::column(const std::string& name) const {
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (columns[k] == name) return static_cast<int>(k);
+  return -1;
+}
+
+double TimeSeries::window_mean(const std::string& name, double from, double to) const {
+  const int c = column(name), cc = column("cycle");
+  double sum = 0;
+  int n = 0;
+  for (const auto& r : rows)
+    if (c >= 0 && r[cc] >= from - 1e-9 && r[cc] <= to + 1e-9 && std::isfinite(r[c]))
+      sum += r[c], ++n;
+  return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+ShakingRun::ShakingRun(DemSystem& system, const RunParameters& run,
+                       const DiagnosticsParameters& diag, RunObserver& observer)
+    : system_(system), run_(run), diag_(diag), observer_(observer) {
+  total_steps_ = steps_for(run.cycles);
+  sample_steps_ = std::max<std::uint64_t>(1, steps_for(1.0 / diag.samples_per_cycle));
+  snapshot_steps_ = steps_for(run.snapshot_interval);
+  checkpoint_steps_ = steps_for(run.checkpoint_interval);
+  setup_columns();
+}
+
+std::uint64_t ShakingRun::steps_for(double cycles) const {
+  return static_cast<std::uint64_t>(std::llround(cycles * 2.0 * 3.14159265358979323846 /
+                                                  system_.drive.omega / system_.dt()));
+}
+
+double ShakingRun::cycle() const {
+  return static_cast<double>(state_.shaking_step) * system_.dt() * system_.drive.omega /
+         (2.0 * 3.14159265358979323846);
+}
+
+void ShakingRun::setup_columns() {
+  auto& c = state_.series.columns;
+  c = {"time", "cycle"};
+  if (diag_.segregation) {
+    for (auto n : {"sigma_s", "small_centroid", "big_centroid", "R_s"}) c.push_back(n);
+    for (double p : diag_.shift_percentages) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "ybar_s_%g", p);
+      c.push_back(buf);
+    }
+  }
+  if (diag_.layerwise)
+    for (int l = 0; l < diag_.layers; ++l) c.push_back("sigma_layer_" + std::to_string(l));
+  if (diag_.pressure) {
+    for (auto n : {"pressure_gradient", "scaled_pressure_gradient", "kappa"}) c.push_back(n);
+    for (int s = 0; s < system_.geometry().sections(); ++s)
+      c.push_back("pressure_section_" + std::to_string(s));
+  }
+  if (diag_.energy)
+    for (auto n : {"kinetic_translational", "kinetic_rotational", "potential", "elastic",
+                   "wall_work", "body_work", "dissipated", "energy_balance_residual"})
+      c.push_back(n);
+  for (auto n : {"max_overlap", "contacts", "lost_small", "lost_big"}) c.push_back(n);
+}
+
+bool ShakingRun::in_window(double cycle) const {
+  const double to = diag_.average_to_cycle < 0 ? run_.cycles : diag_.average_to_cycle;
+  return cycle >= diag_.average_from_cycle - 1e-9 && cycle <= to + 1e-9;
+}
+
+void ShakingRun::start() {
+  system_.drive_start = system_.time;
+  system_.drive.on = true;
+  state_ = RunState{};
+  setup_columns();
+  if (diag_.energy) system_.evaluate_forces({true, false}); // elastic energy of the start state
+  const auto seg = measure_segregation(system_.grains(), system_.geometry(), {}, 0);
+  state_.initial_small_in_last_section = seg.small_in_last_section;
+  sample();
+}
+
+void ShakingRun::resume(RunState state) {
+  state_ = std::move(state);
+  system_.drive.on = true;
+}
+
+double ShakingRun::run_wall_seconds() const {
+  return state_.wall_seconds + (started_wall_ > 0 ? wall_now() - started_wall_ : 0);
+}
+
+void ShakingRun::sample() {
+  std::vector<double> row{system_.time, cycle()};
+  if (diag_.segregation) {
+    const auto s = measure_segregation(system_.grains(), system_.geometry(),
+                                       diag_.shift_percentages, diag_.layerwise ? diag_.layers : 0);
+    const double s0 = static_cast<double>(state_.initial_small_in_last_section);
+    row.insert(row.end(), {s.sigma, s.small_centroid, s.big_centroid,
+                           s0 > 0 ? 100.0 * s.small_in_last_section / s0
+                                  : std::numeric_limits<double>::quiet_NaN()});
+    row.insert(row.end(), s.scaled_shift.begin(), s.scaled_shift.end());
+    if (diag_.layerwise) row.insert(row.end(), s.layer_sigma.begin(), s.layer_sigma.end());
+  } else if (diag_.layerwise) {
+    const auto s = measure_segregation(system_.grains(), system_.geometry(), {}, diag_.layers);
+    row.insert(row.end(), s.layer_sigma.begin(), s.layer_sigma.end());
+  }
+  if (diag_.pressure) {
+    const auto p = measure_interfacial_pressure(system_, system_.interface_contacts(),
+                                                diag_.pressure_bins_per_section);
+    row.insert(row.end(), {p.gradient, p.scaled_gradient, p.kappa});
+    row.insert(row.end(), p.section_mean.begin(), p.section_mean.end());
+    if (in_window(cycle()) && state_.shaking_step > 0) {
+      state_.pressure_bins_sum.resize(p.bin_y.size(), 0.0);
+      for (std::size_t b = 0; b < p.bin_y.size(); ++b)
+        state_.pressure_bins_sum[b] += p.collisional[b] + p.kinetic[b];
+      ++state_.pressure_bins_count;
+    }
+  }
+  if (diag_.energy) {
+    const auto e = measure_energy(system_);
+    if (state_.shaking_step == 0) state_.initial_energy = e.total();
+    const auto& l = system_.ledger;
+    const double residual = e.total() - state_.initial_energy - l.wall_work - l.body_work + l.dissipated;
+    row.insert(row.end(), {e.kinetic_translational, e.kinetic_rotational, e.potential, e.elastic,
+                           l.wall_work, l.body_work, l.dissipated, residual});
+  }
+  row.insert(row.end(), {system_.max_overlap(), static_cast<double>(system_.contacts()),
+                         static_cast<double>(system_.lost[0]),
+                         static_cast<double>(system_.lost[1])});
+  system_.reset_max_overlap();
+  state_.series.rows.push_back(std::move(row));
+  observer_.on_sample(state_.series);
+  if (!all_finite(system_.grains()))
+    throw std::runtime_error("non-finite grain position or velocity at t = " +
+                             std::to_string(system_.time) + "; the time step may be too large");
+}
+
+std::vector<double> ShakingRun::mean_pressure_bins() const {
+  std::vector<double> m = state_.pressure_bins_sum;
+  for (auto& v : m) v /= std::max<std::uint64_t>(1, state_.pressure_bins_count);
+  return m;
+}
+
+std::vector<double> ShakingRun::pressure_bin_centres() const {
+  const int nb = system_.geometry().sections() * diag_.pressure_bins_per_section;
+  std::vector<double> y(nb);
+  for (int b = 0; b < nb; ++b) y[b] = (b + 0.5) * system_.geometry().length() / nb;
+  return y;
+}
+
+void ShakingRun::run() {
+  started_wall_ = wall_now();
+  const double rate_wall0 = started_wall_;
+  double last_progress = started_wall_;
+  const std::uint64_t first = state_.shaking_step;
+  const std::size_t n = system_.grains().size();
+  while (state_.shaking_step < total_steps_) {
+    const bool sample_next = (state_.shaking_step + 1) % sample_steps_ == 0 ||
+                             state_.shaking_step + 1 == total_steps_;
+    system_.step({diag_.energy, diag_.pressure && sample_next});
+    ++state_.shaking_step;
+    const std::uint64_t k = state_.shaking_step;
+    if (sample_next) sample();
+    if (snapshot_steps_ > 0 && k % snapshot_steps_ == 0 && k != total_steps_)
+      observer_.on_snapshot(system_, ++state_.snapshots_written);
+    if (checkpoint_steps_ > 0 && k % checkpoint_steps_ == 0 && k != total_steps_) {
+      // Rebuild first: the resumed run starts from this exact list and grain order.
+      system_.rebuild();
+      const double now = wall_now();
+      state_.wall_seconds += now - started_wall_;
+      started_wall_ = now;
+      observer_.on_checkpoint(system_, *this);
+    }
+    if ((k & 255) == 0) {
+      const double now = wall_now();
+      if (now - last_progress >= run_.progress_interval) {
+        last_progress = now;
+        ProgressInfo p;
+        p.phase = "shaking";
+        p.fraction = static_cast<double>(k) / total_steps_;
+        p.sim_time = system_.time, p.cycle = cycle();
+        p.elapsed_s = run_wall_seconds();
+        const double rate = (k - first) / std::max(1e-9, now - rate_wall0);
+        p.eta_s = (total_steps_ - k) / std::max(1e-9, rate);
+        p.particle_steps_per_s = rate * n;
+        const int c = state_.series.column("sigma_s");
+        p.sigma = c >= 0 ? state_.series.rows.back()[c] : 0;
+        observer_.on_progress(p);
+      }
+    }
+  }
+  observer_.on_snapshot(system_, ++state_.snapshots_written);
+}
+
+} // namespace ratchet::dem
