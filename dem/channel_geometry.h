@@ -13,8 +13,8 @@ namespace ratchet::dem {
 struct ChannelParameters {
   std::string layout = "regular"; ///< regular | staggered | polyline file
   int sections = 2;               ///< n
-  double section_length = 25.115; ///< L_s [d_s]
-  double lower_width = 14.0;      ///< l_w [d_s]
+  double section_length = 12.5575; ///< L_s [d_s]; default case: the paper's 60-degree
+  double lower_width = 7.0;        ///< l_w [d_s]    section at half scale
   double taper_angle_deg = 60.0;  ///< alpha [degrees], between slanted wall and x
   double offset = 0.0;            ///< l_o [d_s], staggered layout only
   double wall_height = 40.0;      ///< sidewall and end-wall height [d_s]

@@ -15,8 +15,8 @@ enum Species : std::uint8_t { small = 0, big = 1 };
 struct SpeciesParameters {
   double size_ratio = 1.4;    ///< d_b / d_s [-]
   double density_ratio = 1.0; ///< rho_b / rho_s [-]
-  int small_count = 300;      ///< n_s
-  int big_count = 110;        ///< n_b
+  int small_count = 500;      ///< n_s (default case: the paper's 5000 : 1825 mix, scaled)
+  int big_count = 182;        ///< n_b
 
   void declare(ParameterRegistry& r);
   double diameter(Species s) const { return s == small ? 1.0 : size_ratio; }

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// The ratchet executable: parses the command line and hands over to a job.
+#include "dem_job.h"
+#include "version.h"
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+const char* kUsage =
+    "Usage: ratchet <command> [options]\n"
+    "\n"
+    "Commands:\n"
+    "  dem [CASE.prm]         run a DEM simulation (without CASE.prm: the embedded default case,\n"
+    "                         2 sections, 410 grains, 3 cycles at 105 rpm)\n"
+    "  parameters             print the documented default parameter file of 'dem'\n"
+    "\n"
+    "Options of 'dem':\n"
+    "  --set SECTION/NAME=VALUE  override one parameter (repeatable), e.g.\n"
+    "                            --set \"shaking/frequency=110\"\n"
+    "  --output-dir DIR          output folder (default: output/directory of the case)\n"
+    "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
+    "  --resume                  continue the run in --output-dir from its last checkpoint\n"
+    "  --force                   write into an existing, non-empty output folder\n"
+    "  --quiet                   no progress lines\n"
+    "\n"
+    "  --help, -h                this text\n"
+    "  --version                 the version\n"
+    "\n"
+    "Exit codes: 0 success, 1 runtime or numerical failure, 2 usage or parameter error.\n";
+
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "ratchet: %s\n(see ratchet --help)\n", msg.c_str());
+  return 2;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage_error("no command given");
+  const std::string command = argv[1];
+  if (command == "--help" || command == "-h" || command == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (command == "--version") {
+    std::printf("ratchet %s\n", ratchet::kVersion);
+    return 0;
+  }
+  try {
+    if (command == "parameters") {
+      std::fputs(ratchet::default_dem_parameters().c_str(), stdout);
+      return 0;
+    }
+    if (command != "dem") return usage_error("unknown command '" + command + "'");
+    ratchet::DemJobOptions o;
+    for (int k = 2; k < argc; ++k) {
+      const std::string a = argv[k];
+      auto value = [&](const char* what) -> std::string {
+        if (k + 1 >= argc) throw std::invalid_argument(a + " needs " + what);
+        return argv[++k];
+      };
+      if (a == "--set")
+        o.overrides.push_back(value("SECTION/NAME=VALUE"));
+      else if (a == "--output-dir")
+        o.output_dir = value("a folder");
+      else if (a == "--threads")
+        o.overrides.push_back("integration/threads=" + value("a number"));
+      else if (a == "--resume")
+        o.resume = true;
+      else if (a == "--force")
+        o.force = true;
+      else if (a == "--quiet")
+        o.quiet = true;
+      else if (a == "--help" || a == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      } else if (!a.empty() && a[0] == '-')
+        throw std::invalid_argument("unknown option '" + a + "'");
+      else if (o.case_file.empty())
+        o.case_file = a;
+      else
+        throw std::invalid_argument("more than one case file ('" + o.case_file + "', '" + a + "')");
+    }
+    return ratchet::run_dem_job(o);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// All parameters of a DEM run, declared by the modules that use them, plus the checks that
+// span several modules (grains that cannot fit, walls below the bed).
+
+#include "channel_geometry.h"
+#include "contact_law.h"
+#include "dem_system.h"
+#include "diagnostics.h"
+#include "grain_store.h"
+#include "initial_state.h"
+#include "parameter_registry.h"
+#include "run.h"
+#include "shaking.h"
+
+#include <string>
+
+namespace ratchet::io {
+
+struct OutputParameters {
+  std::string directory = "ratchet-output"; ///< output folder (relative to the working dir)
+  bool snapshots = true;                    ///< particle snapshots (HDF5 + XDMF)
+  void declare(ParameterRegistry& r);
+};
+
+struct DemCase {
+  dem::SpeciesParameters species;
+  dem::ContactParameters contact;
+  dem::ChannelParameters channel;
+  dem::ShakingParameters shaking;
+  dem::IntegrationParameters integration;
+  dem::InitialStateParameters initial;
+  dem::DiagnosticsParameters diagnostics;
+  dem::RunParameters run;
+  OutputParameters output;
+
+  void declare(ParameterRegistry& r);
+  /// Cross-parameter checks; throws ParameterError naming parameter, value and allowed range.
+  void validate(const dem::ChannelGeometry& geometry) const;
+};
+
+} // namespace ratchet::io

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+#include "parameter_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace ratchet::io {
+
+namespace {
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
+bool parse_double(const std::string& text, double& out) {
+  const std::string t = trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(t.c_str(), &end);
+  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
+}
+
+std::string range_text(double min, double max) {
+  return "[" + format_number(min) + ", " + format_number(max) + "]";
+}
+
+} // namespace
+
+void ParameterFile::enter(const std::string& subsection) {
+  prm_.enter_subsection(subsection);
+  section_.push_back(subsection);
+}
+
+void ParameterFile::leave() {
+  prm_.leave_subsection();
+  section_.pop_back();
+}
+
+std::string ParameterFile::path_of(const std::string& name) const {
+  std::string p;
+  for (const auto& s : section_) p += s + "/";
+  return p + name;
+}
+
+void ParameterFile::declare(const std::string& name, const std::string& default_value,
+                            const std::string& doc,
+                            std::function<void(const std::string&)> convert) {
+  prm_.declare_entry(name, default_value, dealii::Patterns::Anything(), doc);
+  prm_.add_action(name, convert);
+}
+
+void ParameterFile::add(const std::string& name, double& value, const std::string& unit,
+                        double min, double max, const std::string& doc) {
+  const std::string path = path_of(name);
+  const std::string range = range_text(min, max);
+  declare(name, format_number(value),
+          doc + " [unit: " + unit + "; allowed: " + range + "; default: " + format_number(value) +
+              "]",
+          [&value, path, range, min, max](const std::string& s) {
+            double v;
+            if (!parse_double(s, v))
+              throw ParameterError(path + " = '" + trim(s) + "' is not a number (allowed " +
+                                   range + ")");
+            if (v < min || v > max)
+              throw ParameterError(path + " = " + trim(s) + " is outside the allowed range " +
+                                   range);
+            value = v;
+          });
+}
+
+void ParameterFile::add(const std::string& name, int& value, const std::string& unit, int min,
+                        int max, const std::string& doc) {
+  const std::string path = path_of(name);
+  const std::string range = range_text(min, max);
+  declare(name, std::to_string(value),
+          doc + " [unit: " + unit + "; allowed: integers in " + range +
+              "; default: " + std::to_string(value) + "]",
+          [&value, path, range, min, max](const std::string& s) {
+            double v;
+            if (!parse_double(s, v) || v != std::floor(v))
+              throw ParameterError(path + " = '" + trim(s) + "' is not an integer (allowed " +
+                                   range + ")");
+            if (v < min || v > max)
+              throw ParameterError(path + " = " + trim(s) + " is outside the allowed range " +
+                                   range);
+            value = static_cast<int>(v);
+          });
+}
+
+void ParameterFile::add(const std::string& name, bool& value, const std::string& doc) {
+  const std::string path = path_of(name);
+  declare(name, value ? "true" : "false",
+          doc + " [allowed: true | false; default: " + (value ? "true" : "false") + "]",
+          [&value, path](const std::string& s) {
+            const std::string t = trim(s);
+            if (t == "true" || t == "yes")
+              value = true;
+            else if (t == "false" || t == "no")
+              value = false;
+            else
+              throw ParameterError(path + " = '" + t + "' is not a boolean (allowed: true | false)");
+          });
+}
+
+void ParameterFile::add_choice(const std::string& name, std::string& value,
+                               const std::vector<std::string>& choices, const std::string& doc) {
+  const std::string path = path_of(name);
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : " | ") + c;
+  declare(name, value, doc + " [allowed: " + list + "; default: " + value + "]",
+          [&value, path, choices, list](const std::string& s) {
+            const std::string t = trim(s);
+            for (const auto& c : choices)
+              if (c == t) {
+                value = t;
+                return;
+              }
+            throw ParameterError(path + " = '" + t + "' is not one of the allowed values (" + list +
+                                 ")");
+          });
+}
+
+void ParameterFile::add_text(const std::string& name, std::string& value, const std::string& doc) {
+  declare(name, value, doc, [&value](const std::string& s) { value = trim(s); });
+}
+
+void ParameterFile::add_list(const std::string& name, std::vector<double>& value,
+                             const std::string& unit, double min, double max,
+                             const std::string& doc) {
+  const std::string path = path_of(name);
+  const std::string range = range_text(min, max);
+  std::string def;
+  for (double v : value) def += (def.empty() ? "" : ", ") + format_number(v);
+  declare(name, def,
+          doc + " [unit: " + unit + "; allowed: comma-separated numbers in " + range +
+              "; default: " + def + "]",
+          [&value, path, range, min, max](const std::string& s) {
+            std::vector<double> out;
+            std::stringstream ss(s);
+            std::string item;
+            while (std::getline(ss, item, ',')) {
+              double v;
+              if (!parse_double(item, v))
+                throw ParameterError(path + " = '" + trim(s) + "': '" + trim(item) +
+                                     "' is not a number (allowed " + range + ")");
+              if (v < min || v > max)
+                throw ParameterError(path + " = '" + trim(s) + "': " + trim(item) +
+                                     " is outside the allowed range " + range);
+              out.push_back(v);
+            }
+            if (out.empty()) throw ParameterError(path + " is empty (allowed " + range + ")");
+            value = out;
+          });
+}
+
+void ParameterFile::rethrow_dealii(const std::exception& e, const std::string& where) const {
+  // deal.II's messages span many lines; keep the essence on one line.
+  std::string msg = e.what();
+  const auto info = msg.find("Additional information:");
+  if (info != std::string::npos) msg = msg.substr(info + 23);
+  msg = std::regex_replace(msg, std::regex("\\s+"), " ");
+  msg = std::regex_replace(msg, std::regex("Stacktrace:.*"), "");
+  throw ParameterError(where + ": " + trim(msg));
+}
+
+void ParameterFile::parse_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError("parameter file '" + path + "' cannot be opened");
+  try {
+    prm_.parse_input(in, path, "", false);
+  } catch (const ParameterError& e) {
+    throw ParameterError(std::string(e.what()) + " (in " + path + ")");
+  } catch (const std::exception& e) {
+    rethrow_dealii(e, path);
+  }
+}
+
+void ParameterFile::apply_override(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos)
+    throw ParameterError("--set '" + assignment + "' is not of the form section/name=value");
+  const std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string p;
+  while (std::getline(ss, p, '/')) parts.push_back(trim(p));
+  // A one-line parameter file does the lookup, so unknown names fail the same way as in files.
+  std::string text;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) text += "subsection " + parts[k] + "\n";
+  text += "set " + parts.back() + " = " + value + "\n";
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) text += "end\n";
+  try {
+    prm_.parse_input_from_string(text, "", false);
+  } catch (const ParameterError& e) {
+    throw ParameterError(std::string(e.what()) + " (from --set)");
+  } catch (const std::exception& e) {
+    rethrow_dealii(e, "--set " + key);
+  }
+}
+
+std::string ParameterFile::print() const {
+  std::ostringstream out;
+  prm_.print_parameters(out, dealii::ParameterHandler::PRM |
+                                 dealii::ParameterHandler::KeepDeclarationOrder);
+  return out.str();
+}
+
+} // namespace ratchet::io

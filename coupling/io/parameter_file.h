@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// deal.II ParameterHandler behind the project's ParameterRegistry: reads .prm files, applies
+// command-line overrides, prints the documented parameter file. Every value is checked by our
+// own converters so that an error names the parameter, the value and the allowed range.
+
+#include "parameter_registry.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ratchet::io {
+
+/// A user error in the input: one line, naming parameter, value and allowed range.
+class ParameterError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+class ParameterFile : public ParameterRegistry {
+public:
+  void enter(const std::string& subsection) override;
+  void leave() override;
+  void add(const std::string& name, double& value, const std::string& unit, double min, double max,
+           const std::string& doc) override;
+  void add(const std::string& name, int& value, const std::string& unit, int min, int max,
+           const std::string& doc) override;
+  void add(const std::string& name, bool& value, const std::string& doc) override;
+  void add_choice(const std::string& name, std::string& value,
+                  const std::vector<std::string>& choices, const std::string& doc) override;
+  void add_text(const std::string& name, std::string& value, const std::string& doc) override;
+  void add_list(const std::string& name, std::vector<double>& value, const std::string& unit,
+                double min, double max, const std::string& doc) override;
+
+  /// Read a .prm file. Throws ParameterError.
+  void parse_file(const std::string& path);
+  /// Apply "subsection/.../name=value". Throws ParameterError.
+  void apply_override(const std::string& assignment);
+  /// The full parameter file with documentation, current values and defaults.
+  std::string print() const;
+
+private:
+  void declare(const std::string& name, const std::string& default_value, const std::string& doc,
+               std::function<void(const std::string&)> convert);
+  std::string path_of(const std::string& name) const;
+  [[noreturn]] void rethrow_dealii(const std::exception& e, const std::string& where) const;
+
+  dealii::ParameterHandler prm_;
+  std::vector<std::string> section_;
+};
+
+} // namespace ratchet::io
