@@ -26,6 +26,22 @@ double max_displacement_squared(const GrainStore& g, const NeighbourList& nl) {
 }
 
 void BroadSearch::build(GrainStore& g, NeighbourList& nl) {
+#ifdef _OPENMP
+  if (omp_in_parallel()) return build_team(g, nl);
+#endif
+#pragma omp parallel num_threads(threads_)
+  build_team(g, nl);
+}
+
+void BroadSearch::build_team(GrainStore& g, NeighbourList& nl) {
+#pragma omp single
+  sort_into_cells(g);
+  find_pairs(g);
+#pragma omp single
+  find_walls_and_split(g, nl);
+}
+
+void BroadSearch::sort_into_cells(GrainStore& g) {
   const std::size_t n = g.size();
   const bool periodic = geometry_.periodic();
   const double L = geometry_.length();
@@ -81,20 +97,28 @@ void BroadSearch::build(GrainStore& g, NeighbourList& nl) {
     cell_of_.swap(sorted_cell);
   }
 
+  grid_ = {ncx, ncy, ncz};
+  periodic_shift_ = periodic ? L : 0;
+  tj_.resize(threads_), tshift_.resize(threads_);
+  count_.assign(n, 0);
+}
+
+void BroadSearch::find_pairs(const GrainStore& g) {
   // Pair candidates: 27-cell stencil, keep j > i so that each pair appears once.
-  std::vector<std::vector<std::uint32_t>> tj(threads_);
-  std::vector<std::vector<double>> tshift(threads_);
-  std::vector<std::uint32_t> count(n, 0);
+  const std::size_t n = g.size();
+  const int ncx = grid_[0], ncy = grid_[1], ncz = grid_[2];
+  const bool periodic = periodic_shift_ > 0;
+  const double L = periodic_shift_;
+  auto cell_index = [&](int ix, int iy, int iz) { return (iy * ncx + ix) * ncz + iz; };
   const double skin = skin_;
-#pragma omp parallel num_threads(threads_)
   {
 #ifdef _OPENMP
     const int t = omp_get_thread_num();
 #else
     const int t = 0;
 #endif
-    auto& js = tj[t];
-    auto& sh = tshift[t];
+    auto& js = tj_[t];
+    auto& sh = tshift_[t];
     js.clear(), sh.clear();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -131,17 +155,26 @@ void BroadSearch::build(GrainStore& g, NeighbourList& nl) {
           }
         }
       }
-      count[i] = found;
+      count_[i] = found;
     }
   }
+}
+
+void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
+  const std::size_t n = g.size();
+  const double skin = skin_;
+  const bool periodic = geometry_.periodic();
+  const double L = geometry_.length();
   nl.pair_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) nl.pair_start[i + 1] = nl.pair_start[i] + count[i];
+  for (std::size_t i = 0; i < n; ++i) nl.pair_start[i + 1] = nl.pair_start[i] + count_[i];
   nl.pair_j.clear(), nl.pair_shift.clear();
   nl.pair_j.reserve(nl.pair_start[n]);
+  // Static schedule gives thread t a contiguous ascending range, so concatenation is in order.
+  // A team smaller than threads_ (nested call) leaves the other buffers empty.
   for (int t = 0; t < threads_; ++t) {
-    // Static schedule gives thread t a contiguous ascending range, so concatenation is in order.
-    nl.pair_j.insert(nl.pair_j.end(), tj[t].begin(), tj[t].end());
-    if (periodic) nl.pair_shift.insert(nl.pair_shift.end(), tshift[t].begin(), tshift[t].end());
+    nl.pair_j.insert(nl.pair_j.end(), tj_[t].begin(), tj_[t].end());
+    if (periodic) nl.pair_shift.insert(nl.pair_shift.end(), tshift_[t].begin(), tshift_[t].end());
+    tj_[t].clear(), tshift_[t].clear();
   }
 
   // Wall candidates: the base when close to it, sidewall segments within reach.

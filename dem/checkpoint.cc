@@ -77,6 +77,7 @@ void write_checkpoint(const std::string& path, const DemSystem& s, const RunStat
   w.put(s.time), w.put(s.steps), w.put(s.drive_start), w.put(s.drive.on), w.put(s.dt());
   w.put(s.lost[0]), w.put(s.lost[1]);
   w.put(s.ledger.dissipated), w.put(s.ledger.wall_work), w.put(s.ledger.body_work);
+  w.put(s.max_overlap()); // running health maximum since the last sample
   const GrainStore& g = s.grains();
   for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                   &g.tx, &g.ty, &g.tz})
@@ -107,6 +108,9 @@ RunState read_checkpoint(const std::string& path, DemSystem& s) {
     throw std::runtime_error("checkpoint " + path + " was written with another time step");
   r.get(s.lost[0]), r.get(s.lost[1]);
   r.get(s.ledger.dissipated), r.get(s.ledger.wall_work), r.get(s.ledger.body_work);
+  double max_overlap;
+  r.get(max_overlap);
+  s.restore_max_overlap(max_overlap);
   GrainStore g;
   for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                   &g.tx, &g.ty, &g.tz})

@@ -68,16 +68,20 @@ public:
   void prepare();
   /// One velocity-Verlet step.
   void step(ForceFlags flags = {});
+  /// n steps in one parallel region; flags.pressure applies to the last step only if
+  /// pressure_on_last is set.
+  void advance(std::uint64_t n, ForceFlags flags = {}, bool pressure_on_last = false);
   /// Rebuild neighbour lists now (also sorts the grains in memory).
   void rebuild();
   /// Recompute forces at the current state without moving (e.g. to read energies).
-  void evaluate_forces(ForceFlags flags) { compute_forces(flags, false); }
+  void evaluate_forces(ForceFlags flags);
 
   double drive_time() const { return time - drive_start; }
   double frame_velocity() const { return drive.velocity(drive_time()); }
   /// Largest overlap / diameter since the last reset.
   double max_overlap() const;
   void reset_max_overlap();
+  void restore_max_overlap(double m); ///< from a checkpoint
   std::uint64_t contacts() const; ///< pair + wall contacts in the last force evaluation
   double base_force() const;      ///< vertical force of the base on the grains, last evaluation
   double elastic_energy() const;  ///< 1/2 k delta^2 of all contacts, last evaluation with energy
@@ -86,7 +90,9 @@ public:
   const StageTimes& stage_times() const { return times_; }
 
 private:
-  void compute_forces(ForceFlags flags, bool kick);
+  void rebuild_team();                                   ///< by every thread of a team
+  void force_phase(int thread, double at_time, ForceFlags flags); ///< own range, to scratch
+  void reduce_phase(int thread);                         ///< add other threads' scratch
   void remove_lost_grains();
 
   SpeciesParameters species_;

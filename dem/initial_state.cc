@@ -163,7 +163,7 @@ SettleResult settle(DemSystem& system, const InitialStateParameters& p,
   // Check often enough to stop promptly, rarely enough to stay off the hot path.
   const int check = std::max(1, static_cast<int>(0.05 / system.dt()));
   for (;;) {
-    for (int k = 0; k < check; ++k) system.step();
+    system.advance(check);
     r.time = system.time - t0;
     r.kinetic_energy_per_grain = kinetic_energy(system.grains()) / n;
     if (progress) progress(r.time, r.kinetic_energy_per_grain);

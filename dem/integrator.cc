@@ -75,104 +75,144 @@ void DemSystem::remove_lost_grains() {
 }
 
 void DemSystem::rebuild() {
+#pragma omp parallel num_threads(threads_)
+  rebuild_team();
+}
+
+void DemSystem::rebuild_team() {
   const auto t0 = Clock::now();
+#pragma omp single
   remove_lost_grains();
-  search_.build(grains_, nl_);
-  for (auto& s : scratch_)
-    if (s.fx.size() != grains_.size()) s.resize(grains_.size());
-  times_.broad_search += seconds_since(t0);
+  search_.build_team(grains_, nl_);
+#pragma omp single
+  {
+    for (auto& s : scratch_)
+      if (s.fx.size() != grains_.size()) s.resize(grains_.size());
+    times_.broad_search += seconds_since(t0);
+  }
 }
 
 void DemSystem::prepare() {
   grains_.resize_forces();
   rebuild();
-  compute_forces({}, false);
+  evaluate_forces({});
 }
 
-void DemSystem::step(ForceFlags flags) {
-  const auto t0 = Clock::now();
-  const double h = 0.5 * dt_, dt = dt_;
-  GrainStore& g = grains_;
-  const std::size_t n = g.size();
-  double max_d2 = 0;
-  const double* __restrict x0 = nl_.x0.data();
-  const double* __restrict y0 = nl_.y0.data();
-  const double* __restrict z0 = nl_.z0.data();
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_d2)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double im = g.inv_mass[i], ii = g.inv_inertia[i];
-    g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
-    g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
-    g.x[i] += dt * g.vx[i], g.y[i] += dt * g.vy[i], g.z[i] += dt * g.vz[i];
-    const double dx = g.x[i] - x0[i], dy = g.y[i] - y0[i], dz = g.z[i] - z0[i];
-    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-  }
-  time += dt;
-  ++steps;
-  times_.integration += seconds_since(t0);
-  if (max_d2 > 0.25 * skin_ * skin_) rebuild();
-  compute_forces(flags, true);
-}
-
-void DemSystem::compute_forces(ForceFlags flags, bool kick) {
-  GrainStore& g = grains_;
-  const int T = static_cast<int>(nl_.split.size()) - 1;
-  const double frame_acc = drive.frame_acceleration(drive_time());
-  const double h = 0.5 * dt_;
-  const bool periodic = geometry_.periodic();
-  double pair_s = 0, wall_s = 0, integrate_s = 0, body_power = 0;
-#pragma omp parallel num_threads(T) reduction(+ : body_power)
+void DemSystem::evaluate_forces(ForceFlags flags) {
+#pragma omp parallel num_threads(threads_)
   {
     const int t = thread_id();
-    const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
-    ThreadScratch& s = scratch_[t];
-    s.clear_scratch();
-    s.dissipation = s.elastic = s.wall_force_x = s.base_force_z = 0;
-    s.pair_contacts = s.wall_contacts = 0;
-    s.interface.clear();
-    auto t0 = Clock::now();
-    for (std::uint32_t i = b; i < e; ++i) {
-      const double m = g.mass[i];
-      g.fx[i] = m * frame_acc, g.fy[i] = m * axial_force_[g.species[i]], g.fz[i] = -m * gravity;
-      g.tx[i] = g.ty[i] = g.tz[i] = 0;
-    }
-    compute_pair_forces(g, nl_, table_, periodic, flags, b, e, s);
-    const auto t1 = Clock::now();
-    compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
-    const auto t2 = Clock::now();
+    force_phase(t, time, flags);
 #pragma omp barrier
-    for (int u = 0; u < T; ++u) {
-      if (u == t) continue;
-      const ThreadScratch& o = scratch_[u];
-      const std::uint32_t lo = std::max(o.lo, b), hi = std::min(o.hi, e);
-      for (std::uint32_t i = lo; i < hi; ++i) {
-        g.fx[i] += o.fx[i], g.fy[i] += o.fy[i], g.fz[i] += o.fz[i];
-        g.tx[i] += o.tx[i], g.ty[i] += o.ty[i], g.tz[i] += o.tz[i];
+    reduce_phase(t);
+  }
+}
+
+void DemSystem::step(ForceFlags flags) { advance(1, flags, flags.pressure); }
+
+void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last) {
+  if (n == 0) return;
+  const double t_begin = time, dt = dt_, h = 0.5 * dt_;
+  const double threshold = 0.25 * skin_ * skin_;
+  std::vector<double> displacement(threads_, 0.0);
+  std::vector<EnergyLedger> partial(threads_);
+  // One parallel region for all n steps: threads meet at two barriers per step instead of
+  // forking and joining twice.
+#pragma omp parallel num_threads(threads_)
+  {
+    const int t = thread_id();
+    GrainStore& g = grains_;
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const auto t0 = Clock::now();
+      {
+        const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+        double max_d2 = 0;
+        for (std::uint32_t i = b; i < e; ++i) {
+          const double im = g.inv_mass[i], ii = g.inv_inertia[i];
+          g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
+          g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
+          g.x[i] += dt * g.vx[i], g.y[i] += dt * g.vy[i], g.z[i] += dt * g.vz[i];
+          const double dx = g.x[i] - nl_.x0[i], dy = g.y[i] - nl_.y0[i], dz = g.z[i] - nl_.z0[i];
+          max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+        }
+        displacement[t] = max_d2;
       }
-    }
-    if (kick) {
+      if (t == 0) times_.integration += seconds_since(t0);
+#pragma omp barrier
+      double max_d2 = 0;
+      for (double d : displacement) max_d2 = std::max(max_d2, d);
+      if (max_d2 > threshold) rebuild_team(); // same decision on every thread
+      ForceFlags f = flags;
+      f.pressure = pressure_on_last && k + 1 == n;
+      const double tk = t_begin + static_cast<double>(k + 1) * dt;
+      force_phase(t, tk, f);
+#pragma omp barrier
+      const auto t1 = Clock::now();
+      reduce_phase(t);
+      const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
       for (std::uint32_t i = b; i < e; ++i) {
         const double im = g.inv_mass[i], ii = g.inv_inertia[i];
         g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
         g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
       }
-      if (flags.energy)
+      if (f.energy) {
+        // Lab-frame energy flows of this step, rectangle rule at the force evaluation time.
+        const ThreadScratch& s = scratch_[t];
+        double body = 0;
         for (std::uint32_t i = b; i < e; ++i)
-          body_power += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
-    }
-    if (t == 0) {
-      pair_s = std::chrono::duration<double>(t1 - t0).count();
-      wall_s = std::chrono::duration<double>(t2 - t1).count();
-      integrate_s = seconds_since(t2);
+          body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
+        partial[t].dissipated += dt * s.dissipation;
+        partial[t].wall_work += dt * drive.velocity(tk - drive_start) * s.wall_force_x;
+        partial[t].body_work += dt * body;
+      }
+      if (t == 0) times_.integration += seconds_since(t1);
     }
   }
-  times_.pair_forces += pair_s, times_.wall_forces += wall_s, times_.integration += integrate_s;
-  if (flags.energy && kick) {
-    double diss = 0, wall_fx = 0;
-    for (const auto& s : scratch_) diss += s.dissipation, wall_fx += s.wall_force_x;
-    ledger.dissipated += dt_ * diss;
-    ledger.wall_work += dt_ * frame_velocity() * wall_fx;
-    ledger.body_work += dt_ * body_power;
+  time = t_begin + static_cast<double>(n) * dt;
+  steps += n;
+  for (const auto& p : partial) {
+    ledger.dissipated += p.dissipated;
+    ledger.wall_work += p.wall_work;
+    ledger.body_work += p.body_work;
+  }
+}
+
+void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
+  GrainStore& g = grains_;
+  const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+  const double frame_acc = drive.frame_acceleration(at_time - drive_start);
+  ThreadScratch& s = scratch_[t];
+  s.clear_scratch();
+  s.dissipation = s.elastic = s.wall_force_x = s.base_force_z = 0;
+  s.pair_contacts = s.wall_contacts = 0;
+  s.interface.clear();
+  const auto t0 = Clock::now();
+  for (std::uint32_t i = b; i < e; ++i) {
+    const double m = g.mass[i];
+    g.fx[i] = m * frame_acc, g.fy[i] = m * axial_force_[g.species[i]], g.fz[i] = -m * gravity;
+    g.tx[i] = g.ty[i] = g.tz[i] = 0;
+  }
+  compute_pair_forces(g, nl_, table_, geometry_.periodic(), flags, b, e, s);
+  const auto t1 = Clock::now();
+  compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
+  if (t == 0) {
+    times_.pair_forces += std::chrono::duration<double>(t1 - t0).count();
+    times_.wall_forces += seconds_since(t1);
+  }
+}
+
+void DemSystem::reduce_phase(int t) {
+  // Add the forces other threads put on this thread's grains, in thread order.
+  GrainStore& g = grains_;
+  const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+  for (int u = 0; u < threads_; ++u) {
+    if (u == t) continue;
+    const ThreadScratch& o = scratch_[u];
+    const std::uint32_t lo = std::max(o.lo, b), hi = std::min(o.hi, e);
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      g.fx[i] += o.fx[i], g.fy[i] += o.fy[i], g.fz[i] += o.fz[i];
+      g.tx[i] += o.tx[i], g.ty[i] += o.ty[i], g.tz[i] += o.tz[i];
+    }
   }
 }
 
@@ -180,6 +220,12 @@ double DemSystem::max_overlap() const {
   double m = 0;
   for (const auto& s : scratch_) m = std::max(m, s.max_overlap);
   return m;
+}
+
+void DemSystem::restore_max_overlap(double m) {
+  reset_max_overlap();
+  if (scratch_.empty()) scratch_.resize(threads_);
+  scratch_[0].max_overlap = m;
 }
 
 void DemSystem::reset_max_overlap() {

@@ -6,6 +6,7 @@
 #include "channel_geometry.h"
 #include "grain_store.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -36,12 +37,22 @@ public:
   void build(GrainStore& g, NeighbourList& nl);
   double cell_size() const { return cell_; }
 
+  /// The same, called by every thread of an enclosing parallel region.
+  void build_team(GrainStore& g, NeighbourList& nl);
+
 private:
+  void sort_into_cells(GrainStore& g);
+  void find_pairs(const GrainStore& g);
+  void find_walls_and_split(GrainStore& g, NeighbourList& nl);
+
   const ChannelGeometry& geometry_;
   double skin_;
   int threads_;
-  double cell_ = 0;
-  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+  double cell_ = 0, periodic_shift_ = 0;
+  std::array<int, 3> grid_{1, 1, 1};
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_, count_;
+  std::vector<std::vector<std::uint32_t>> tj_;
+  std::vector<std::vector<double>> tshift_;
 };
 
 /// Largest squared displacement since the last build.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -176,13 +177,21 @@ void ShakingRun::run() {
   double last_progress = started_wall_;
   const std::uint64_t first = state_.shaking_step;
   const std::size_t n = system_.grains().size();
+  auto next_multiple = [](std::uint64_t k, std::uint64_t every) {
+    return every == 0 ? std::numeric_limits<std::uint64_t>::max() : (k / every + 1) * every;
+  };
   while (state_.shaking_step < total_steps_) {
-    const bool sample_next = (state_.shaking_step + 1) % sample_steps_ == 0 ||
-                             state_.shaking_step + 1 == total_steps_;
-    system_.step({diag_.energy, diag_.pressure && sample_next});
-    ++state_.shaking_step;
-    const std::uint64_t k = state_.shaking_step;
-    if (sample_next) sample();
+    // Advance to the next event in one parallel region. Chunk ends depend only on the step
+    // count, so a resumed run advances in exactly the same chunks as the uninterrupted one.
+    const std::uint64_t k0 = state_.shaking_step;
+    std::uint64_t k1 = std::min({total_steps_, next_multiple(k0, sample_steps_),
+                                 next_multiple(k0, snapshot_steps_),
+                                 next_multiple(k0, checkpoint_steps_), next_multiple(k0, 4096)});
+    const bool sample_now = k1 % sample_steps_ == 0 || k1 == total_steps_;
+    system_.advance(k1 - k0, {diag_.energy, false}, diag_.pressure && sample_now);
+    state_.shaking_step = k1;
+    const std::uint64_t k = k1;
+    if (sample_now) sample();
     if (snapshot_steps_ > 0 && k % snapshot_steps_ == 0 && k != total_steps_)
       observer_.on_snapshot(system_, ++state_.snapshots_written);
     if (checkpoint_steps_ > 0 && k % checkpoint_steps_ == 0 && k != total_steps_) {
@@ -193,22 +202,20 @@ void ShakingRun::run() {
       started_wall_ = now;
       observer_.on_checkpoint(system_, *this);
     }
-    if ((k & 255) == 0) {
-      const double now = wall_now();
-      if (now - last_progress >= run_.progress_interval) {
-        last_progress = now;
-        ProgressInfo p;
-        p.phase = "shaking";
-        p.fraction = static_cast<double>(k) / total_steps_;
-        p.sim_time = system_.time, p.cycle = cycle();
-        p.elapsed_s = run_wall_seconds();
-        const double rate = (k - first) / std::max(1e-9, now - rate_wall0);
-        p.eta_s = (total_steps_ - k) / std::max(1e-9, rate);
-        p.particle_steps_per_s = rate * n;
-        const int c = state_.series.column("sigma_s");
-        p.sigma = c >= 0 ? state_.series.rows.back()[c] : 0;
-        observer_.on_progress(p);
-      }
+    const double now = wall_now();
+    if (now - last_progress >= run_.progress_interval) {
+      last_progress = now;
+      ProgressInfo p;
+      p.phase = "shaking";
+      p.fraction = static_cast<double>(k) / total_steps_;
+      p.sim_time = system_.time, p.cycle = cycle();
+      p.elapsed_s = run_wall_seconds();
+      const double rate = (k - first) / std::max(1e-9, now - rate_wall0);
+      p.eta_s = (total_steps_ - k) / std::max(1e-9, rate);
+      p.particle_steps_per_s = rate * n;
+      const int c = state_.series.column("sigma_s");
+      p.sigma = c >= 0 ? state_.series.rows.back()[c] : 0;
+      observer_.on_progress(p);
     }
   }
   observer_.on_snapshot(system_, ++state_.snapshots_written);

@@ -12,3 +12,7 @@ add_executable(dem_tests
 )
 target_link_libraries(dem_tests PRIVATE ratchet_dem GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dem)
+
+add_executable(coupling_tests coupling/test_bad_input.cc)
+target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
+gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupling)
