@@ -98,8 +98,10 @@ struct Declared {
 
 } // namespace
 
-std::string default_dem_parameters() {
+std::string dem_parameters(const DemJobOptions& opt) {
   Declared d;
+  if (!opt.case_file.empty()) d.file.parse_file(opt.case_file);
+  for (const auto& o : opt.overrides) d.file.apply_override(o);
   return d.file.print();
 }
 
@@ -131,6 +133,13 @@ int run_dem_job(const DemJobOptions& opt) {
       throw ParameterError(e.what());
     }
     c.validate(*geometry);
+    if (opt.validate_only) {
+      std::printf("%s: valid (%d sections, L_t = %.4g, %d + %d grains)\n",
+                  opt.case_file.empty() ? "default case" : opt.case_file.c_str(),
+                  geometry->sections(), geometry->length(), c.species.small_count,
+                  c.species.big_count);
+      return 0;
+    }
     if (!opt.resume && fs::exists(dir) && !fs::is_empty(dir) && !opt.force)
       throw ParameterError("output directory " + dir.string() +
                            " exists and is not empty (use --force to overwrite, --resume to "

@@ -16,3 +16,16 @@ gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dem)
 add_executable(coupling_tests coupling/test_bad_input.cc)
 target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupling)
+
+# Every shipped case must parse and pass the cross-parameter checks.
+file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.prm)
+foreach(case_file ${case_files})
+  file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR}/cases ${case_file})
+  add_test(NAME case_valid/${name} COMMAND ratchet dem ${case_file} --validate)
+  set_tests_properties(case_valid/${name} PROPERTIES LABELS cases)
+endforeach()
+# The executable's own contract: help, version, and exit code 2 on a usage error.
+add_test(NAME cli/help COMMAND ratchet --help)
+add_test(NAME cli/version COMMAND ratchet --version)
+add_test(NAME cli/unknown_option COMMAND ratchet dem --no-such-option)
+set_tests_properties(cli/unknown_option PROPERTIES WILL_FAIL TRUE)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The ratchet executable: parses the command line and hands over to a job.
 #include "dem_job.h"
+#include "parameter_file.h"
 #include "version.h"
 
 #include <cstdio>
@@ -17,7 +18,8 @@ const char* kUsage =
     "Commands:\n"
     "  dem [CASE.prm]         run a DEM simulation (without CASE.prm: the embedded default case,\n"
     "                         2 sections, 410 grains, 3 cycles at 105 rpm)\n"
-    "  parameters             print the documented default parameter file of 'dem'\n"
+    "  parameters [CASE.prm]  print the documented parameter file of 'dem' (defaults, or the\n"
+    "                         case with its --set overrides applied)\n"
     "\n"
     "Options of 'dem':\n"
     "  --set SECTION/NAME=VALUE  override one parameter (repeatable), e.g.\n"
@@ -27,6 +29,7 @@ const char* kUsage =
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
     "  --force                   write into an existing, non-empty output folder\n"
     "  --quiet                   no progress lines\n"
+    "  --validate                check the case and exit (0 valid, 2 not)\n"
     "\n"
     "  --help, -h                this text\n"
     "  --version                 the version\n"
@@ -52,11 +55,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    if (command == "parameters") {
-      std::fputs(ratchet::default_dem_parameters().c_str(), stdout);
-      return 0;
-    }
-    if (command != "dem") return usage_error("unknown command '" + command + "'");
+    if (command != "dem" && command != "parameters")
+      return usage_error("unknown command '" + command + "'");
     ratchet::DemJobOptions o;
     for (int k = 2; k < argc; ++k) {
       const std::string a = argv[k];
@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
         o.force = true;
       else if (a == "--quiet")
         o.quiet = true;
+      else if (a == "--validate")
+        o.validate_only = true;
       else if (a == "--help" || a == "-h") {
         std::fputs(kUsage, stdout);
         return 0;
@@ -86,7 +88,14 @@ int main(int argc, char** argv) {
       else
         throw std::invalid_argument("more than one case file ('" + o.case_file + "', '" + a + "')");
     }
+    if (command == "parameters") {
+      std::fputs(ratchet::dem_parameters(o).c_str(), stdout);
+      return 0;
+    }
     return ratchet::run_dem_job(o);
+  } catch (const ratchet::io::ParameterError& e) {
+    std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
+    return 2;
   } catch (const std::invalid_argument& e) {
     return usage_error(e.what());
   } catch (const std::exception& e) {
