@@ -78,6 +78,7 @@ void write_checkpoint(const std::string& path, const DemSystem& s, const RunStat
   w.put(s.lost[0]), w.put(s.lost[1]);
   w.put(s.ledger.dissipated), w.put(s.ledger.wall_work), w.put(s.ledger.body_work);
   w.put(s.max_overlap()); // running health maximum since the last sample
+  w.put(s.wall_push_state());
   const GrainStore& g = s.grains();
   for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                   &g.tx, &g.ty, &g.tz})
@@ -111,6 +112,9 @@ RunState read_checkpoint(const std::string& path, DemSystem& s) {
   double max_overlap;
   r.get(max_overlap);
   s.restore_max_overlap(max_overlap);
+  std::vector<double> push;
+  r.get(push);
+  s.restore_wall_push_state(push);
   GrainStore g;
   for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
                   &g.tx, &g.ty, &g.tz})

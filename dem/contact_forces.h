@@ -38,6 +38,7 @@ struct ThreadScratch {
   double wall_force_x = 0;      ///< sum of wall forces along x (lab-frame wall power / V)
   double base_force_z = 0;      ///< sum of base-plane forces along z
   double max_overlap = 0;       ///< largest overlap / diameter of the smaller partner
+  double wall_push[2] = {0, 0}; ///< axial (y) wall force per species, summed over steps
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
   void resize(std::size_t n);

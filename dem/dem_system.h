@@ -82,6 +82,12 @@ public:
   double max_overlap() const;
   void reset_max_overlap();
   void restore_max_overlap(double m); ///< from a checkpoint
+  /// Axial wall force per unit mass on each species, averaged over the steps since the last
+  /// call (the period-averaged wall push of the closures); resets the running sums.
+  std::array<double, 2> take_wall_push();
+  /// Per-thread running sums and their step count, for exact checkpoints.
+  std::vector<double> wall_push_state() const;
+  void restore_wall_push_state(const std::vector<double>& s);
   std::uint64_t contacts() const; ///< pair + wall contacts in the last force evaluation
   double base_force() const;      ///< vertical force of the base on the grains, last evaluation
   double elastic_energy() const;  ///< 1/2 k delta^2 of all contacts, last evaluation with energy
@@ -103,6 +109,7 @@ private:
   BroadSearch search_;
   std::vector<ThreadScratch> scratch_;
   std::array<double, 2> axial_force_{0, 0};
+  std::uint64_t wall_push_steps_ = 0;
   double collision_time_ = 0, dt_ = 0, skin_ = 0;
   int threads_ = 1;
   StageTimes times_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -170,6 +171,7 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
   }
   time = t_begin + static_cast<double>(n) * dt;
   steps += n;
+  wall_push_steps_ += n;
   for (const auto& p : partial) {
     ledger.dissipated += p.dissipated;
     ledger.wall_work += p.wall_work;
@@ -220,6 +222,34 @@ double DemSystem::max_overlap() const {
   double m = 0;
   for (const auto& s : scratch_) m = std::max(m, s.max_overlap);
   return m;
+}
+
+std::vector<double> DemSystem::wall_push_state() const {
+  std::vector<double> r{static_cast<double>(wall_push_steps_)};
+  for (const auto& s : scratch_) r.push_back(s.wall_push[0]), r.push_back(s.wall_push[1]);
+  return r;
+}
+
+void DemSystem::restore_wall_push_state(const std::vector<double>& r) {
+  if (r.size() != 1 + 2 * scratch_.size())
+    throw std::runtime_error("checkpoint was written with another thread count");
+  wall_push_steps_ = static_cast<std::uint64_t>(r[0]);
+  for (std::size_t t = 0; t < scratch_.size(); ++t)
+    scratch_[t].wall_push[0] = r[1 + 2 * t], scratch_[t].wall_push[1] = r[2 + 2 * t];
+}
+
+std::array<double, 2> DemSystem::take_wall_push() {
+  double sum[2] = {0, 0}, mass[2] = {0, 0};
+  for (auto& s : scratch_) {
+    sum[0] += s.wall_push[0], sum[1] += s.wall_push[1];
+    s.wall_push[0] = s.wall_push[1] = 0;
+  }
+  for (std::size_t i = 0; i < grains_.size(); ++i) mass[grains_.species[i]] += grains_.mass[i];
+  std::array<double, 2> push{0, 0};
+  for (int sp = 0; sp < 2; ++sp)
+    push[sp] = mass[sp] > 0 && wall_push_steps_ > 0 ? sum[sp] / (wall_push_steps_ * mass[sp]) : 0;
+  wall_push_steps_ = 0;
+  return push;
 }
 
 void DemSystem::restore_max_overlap(double m) {

@@ -84,7 +84,9 @@ void ShakingRun::setup_columns() {
     for (auto n : {"kinetic_translational", "kinetic_rotational", "potential", "elastic",
                    "wall_work", "body_work", "dissipated", "energy_balance_residual"})
       c.push_back(n);
-  for (auto n : {"max_overlap", "contacts", "lost_small", "lost_big"}) c.push_back(n);
+  for (auto n : {"wall_push_small", "wall_push_big", "max_overlap", "contacts", "lost_small",
+                 "lost_big"})
+    c.push_back(n);
 }
 
 bool ShakingRun::in_window(double cycle) const {
@@ -147,7 +149,9 @@ void ShakingRun::sample() {
     row.insert(row.end(), {e.kinetic_translational, e.kinetic_rotational, e.potential, e.elastic,
                            l.wall_work, l.body_work, l.dissipated, residual});
   }
-  row.insert(row.end(), {system_.max_overlap(), static_cast<double>(system_.contacts()),
+  const auto push = system_.take_wall_push();
+  row.insert(row.end(), {push[0], push[1], system_.max_overlap(),
+                         static_cast<double>(system_.contacts()),
                          static_cast<double>(system_.lost[0]),
                          static_cast<double>(system_.lost[1])});
   system_.reset_max_overlap();

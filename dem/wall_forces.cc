@@ -37,6 +37,7 @@ inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoef
   txi -= r * (ny * cfz - nz * cfy), tyi -= r * (nz * cfx - nx * cfz),
       tzi -= r * (nx * cfy - ny * cfx);
   s.max_overlap = std::max(s.max_overlap, delta / (2.0 * r));
+  s.wall_push[g.species[i]] += cfy;
   ++s.wall_contacts;
   if constexpr (kEnergy) s.wall_force_x += cfx, s.elastic += 0.5 * c.k_n * delta * delta;
 }

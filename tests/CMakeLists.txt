@@ -11,7 +11,10 @@ add_executable(dem_tests
   dem/test_determinism.cc
 )
 target_link_libraries(dem_tests PRIVATE ratchet_dem GTest::gtest_main)
-gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dem)
+# One thread per test process: ctest -j2 runs two at once on the 2 CI cores, and spinning
+# OpenMP barriers suffer badly from oversubscription. Tests that need threads ask for them.
+gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS dem ENVIRONMENT OMP_NUM_THREADS=1)
 
 add_executable(coupling_tests coupling/test_bad_input.cc)
 target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
@@ -29,3 +32,7 @@ add_test(NAME cli/help COMMAND ratchet --help)
 add_test(NAME cli/version COMMAND ratchet --version)
 add_test(NAME cli/unknown_option COMMAND ratchet dem --no-such-option)
 set_tests_properties(cli/unknown_option PROPERTIES WILL_FAIL TRUE)
+
+# Benchmarks: built, never run by ctest (see docs/benchmarks.md).
+add_executable(dem_benchmark benchmarks/dem_benchmark.cc)
+target_link_libraries(dem_benchmark PRIVATE ratchet_dem)

@@ -34,6 +34,7 @@ struct Case {
     diagnostics.samples_per_cycle = 200;
     diagnostics.energy = true;
     diagnostics.pressure = true;
+    integration.threads = 2; // the cross-thread force path must reproduce too
   }
 };
 
