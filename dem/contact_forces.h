@@ -18,6 +18,7 @@ namespace ratchet::dem {
 struct ContactTable {
   ContactCoefficients pair[3];
   ContactCoefficients wall[2];
+  double inv_min_diameter[3] = {1, 1, 1}; ///< 1 / (smaller diameter) per pair type
   ContactTable() = default;
   ContactTable(const ContactParameters& p, const SpeciesParameters& sp);
 };
@@ -41,6 +42,9 @@ struct ThreadScratch {
   double wall_push[2] = {0, 0}; ///< axial (y) wall force per species, summed over steps
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
+  // Per-contact buffers of the batched pair kernel: pair and list index, force, n x force.
+  std::vector<std::uint32_t> contact_i, contact_k;
+  std::vector<double> cfx, cfy, cfz, ccx, ccy, ccz;
   void resize(std::size_t n);
   void clear_scratch();
   void reset_counters();

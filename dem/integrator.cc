@@ -123,22 +123,24 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
   {
     const int t = thread_id();
     GrainStore& g = grains_;
-    for (std::uint64_t k = 0; k < n; ++k) {
+    // Half kick and drift of grains [b, e); returns the largest squared displacement.
+    auto kick_drift = [&](std::uint32_t i) {
+      const double im = g.inv_mass[i], ii = g.inv_inertia[i];
+      g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
+      g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
+      g.x[i] += dt * g.vx[i], g.y[i] += dt * g.vy[i], g.z[i] += dt * g.vz[i];
+      const double dx = g.x[i] - nl_.x0[i], dy = g.y[i] - nl_.y0[i], dz = g.z[i] - nl_.z0[i];
+      return dx * dx + dy * dy + dz * dz;
+    };
+    {
       const auto t0 = Clock::now();
-      {
-        const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
-        double max_d2 = 0;
-        for (std::uint32_t i = b; i < e; ++i) {
-          const double im = g.inv_mass[i], ii = g.inv_inertia[i];
-          g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
-          g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
-          g.x[i] += dt * g.vx[i], g.y[i] += dt * g.vy[i], g.z[i] += dt * g.vz[i];
-          const double dx = g.x[i] - nl_.x0[i], dy = g.y[i] - nl_.y0[i], dz = g.z[i] - nl_.z0[i];
-          max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
-        }
-        displacement[t] = max_d2;
-      }
+      double max_d2 = 0;
+      for (std::uint32_t i = nl_.split[t]; i < nl_.split[t + 1]; ++i)
+        max_d2 = std::max(max_d2, kick_drift(i));
+      displacement[t] = max_d2;
       if (t == 0) times_.integration += seconds_since(t0);
+    }
+    for (std::uint64_t k = 0; k < n; ++k) {
 #pragma omp barrier
       double max_d2 = 0;
       for (double d : displacement) max_d2 = std::max(max_d2, d);
@@ -150,18 +152,23 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
 #pragma omp barrier
       const auto t1 = Clock::now();
       reduce_phase(t);
+      // Second half kick of this step, fused with the first half kick and drift of the next
+      // (the same arithmetic as two passes, one sweep through memory).
       const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+      const bool last = k + 1 == n;
+      double body = 0;
+      max_d2 = 0;
       for (std::uint32_t i = b; i < e; ++i) {
         const double im = g.inv_mass[i], ii = g.inv_inertia[i];
         g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
         g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
+        if (f.energy) body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
+        if (!last) max_d2 = std::max(max_d2, kick_drift(i));
       }
+      displacement[t] = max_d2;
       if (f.energy) {
         // Lab-frame energy flows of this step, rectangle rule at the force evaluation time.
         const ThreadScratch& s = scratch_[t];
-        double body = 0;
-        for (std::uint32_t i = b; i < e; ++i)
-          body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
         partial[t].dissipated += dt * s.dissipation;
         partial[t].wall_work += dt * drive.velocity(tk - drive_start) * s.wall_force_x;
         partial[t].body_work += dt * body;

@@ -14,6 +14,8 @@ ContactTable::ContactTable(const ContactParameters& p, const SpeciesParameters& 
   pair[2] = make_coefficients(p, effective_mass(mb, mb));
   wall[0] = make_coefficients(p, ms);
   wall[1] = make_coefficients(p, mb);
+  inv_min_diameter[0] = inv_min_diameter[1] = 1.0; // small diameter is 1
+  inv_min_diameter[2] = 1.0 / sp.size_ratio;
 }
 
 void ThreadScratch::resize(std::size_t n) {
@@ -87,7 +89,7 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
                              cfz, &dissipation);
       ++contacts;
       if constexpr (kEnergy) elastic += 0.5 * table.pair[sp[i] + sp[j]].k_n * delta * delta;
-      max_overlap = std::max(max_overlap, delta / (2.0 * std::min(ri, rj)));
+      max_overlap = std::max(max_overlap, delta * table.inv_min_diameter[sp[i] + sp[j]]);
       // Torque about each centre from the force at the contact point: -r (n x F).
       const double cx = ny * cfz - nz * cfy, cy = nz * cfx - nx * cfz, cz = nx * cfy - ny * cfx;
       fxi += cfx, fyi += cfy, fzi += cfz;
@@ -123,13 +125,128 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   s.pair_contacts += contacts;
 }
 
+
+/// The same forces in three passes, so that the arithmetic vectorises: (1) fine search over
+/// the candidates, collecting the contacts; (2) the contact law for all contacts in SIMD
+/// lanes, into per-contact buffers; (3) scalar accumulation onto the grains. Used on every
+/// step that does not sample the interfacial pressure.
+template <bool kPeriodic, bool kEnergy>
+void pair_kernel_batched(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                         std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
+  const double* __restrict x = g.x.data();
+  const double* __restrict y = g.y.data();
+  const double* __restrict z = g.z.data();
+  const double* __restrict rad = g.radius.data();
+  const std::uint32_t* __restrict start = nl.pair_start.data();
+  const std::uint32_t* __restrict pj = nl.pair_j.data();
+  const double* __restrict shift = kPeriodic ? nl.pair_shift.data() : nullptr;
+
+  // (1) Fine search.
+  auto& ci = s.contact_i;
+  auto& ck = s.contact_k;
+  ci.clear(), ck.clear();
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = pj[k];
+      const double dx = xi - x[j], dz = zi - z[j];
+      const double dy = kPeriodic ? yi - y[j] - shift[k] : yi - y[j];
+      const double rs = ri + rad[j];
+      if (dx * dx + dy * dy + dz * dz < rs * rs) ci.push_back(i), ck.push_back(k);
+    }
+  }
+  const std::size_t nc = ci.size();
+  for (auto* v : {&s.cfx, &s.cfy, &s.cfz, &s.ccx, &s.ccy, &s.ccz}) v->resize(nc);
+
+  // (2) Contact law, vectorised over contacts.
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict vz = g.vz.data();
+  const double* __restrict wx = g.wx.data();
+  const double* __restrict wy = g.wy.data();
+  const double* __restrict wz = g.wz.data();
+  const Species* __restrict sp = g.species.data();
+  const std::uint32_t* __restrict cip = ci.data();
+  const std::uint32_t* __restrict ckp = ck.data();
+  double* __restrict ofx = s.cfx.data();
+  double* __restrict ofy = s.cfy.data();
+  double* __restrict ofz = s.cfz.data();
+  double* __restrict ocx = s.ccx.data();
+  double* __restrict ocy = s.ccy.data();
+  double* __restrict ocz = s.ccz.data();
+  const double kn[3] = {table.pair[0].k_n, table.pair[1].k_n, table.pair[2].k_n};
+  const double cn[3] = {table.pair[0].c_n, table.pair[1].c_n, table.pair[2].c_n};
+  const double ct[3] = {table.pair[0].c_t, table.pair[1].c_t, table.pair[2].c_t};
+  const double mu[3] = {table.pair[0].mu, table.pair[1].mu, table.pair[2].mu};
+  const double* inv_d = table.inv_min_diameter;
+  double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
+#pragma omp simd reduction(+ : dissipation, elastic) reduction(max : max_overlap)
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t i = cip[c], k = ckp[c], j = pj[k];
+    const double dx = x[i] - x[j], dz = z[i] - z[j];
+    const double dy = kPeriodic ? y[i] - y[j] - shift[k] : y[i] - y[j];
+    const double ri = rad[i], rj = rad[j];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / d;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = ri + rj - d;
+    const int type = sp[i] + sp[j];
+    const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
+                 az = ri * wz[i] + rj * wz[j];
+    const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
+    const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
+    const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
+    // The contact law of contact_law.h, written out branch-free for the SIMD lanes.
+    const double vn = ux * nx + uy * ny + uz * nz;
+    const double fn = std::max(0.0, kn[type] * delta - cn[type] * vn);
+    const double tx = ux - vn * nx, ty = uy - vn * ny, tz = uz - vn * nz;
+    const double vt2 = tx * tx + ty * ty + tz * tz;
+    const double cap = mu[type] * fn, visc = ct[type];
+    const double gamma = visc * visc * vt2 > cap * cap ? cap / std::sqrt(vt2) : visc;
+    const double fx = fn * nx - gamma * tx, fy = fn * ny - gamma * ty, fz = fn * nz - gamma * tz;
+    ofx[c] = fx, ofy[c] = fy, ofz[c] = fz;
+    ocx[c] = ny * fz - nz * fy, ocy[c] = nz * fx - nx * fz, ocz[c] = nx * fy - ny * fx;
+    max_overlap = std::max(max_overlap, delta * inv_d[type]);
+    if constexpr (kEnergy) {
+      dissipation += -fn * vn + kn[type] * delta * vn + gamma * vt2;
+      elastic += 0.5 * kn[type] * delta * delta;
+    }
+  }
+
+  // (3) Accumulate: force F on i and -F on j, torque -r (n x F) on both.
+  double* __restrict fxa = g.fx.data();
+  double* __restrict fya = g.fy.data();
+  double* __restrict fza = g.fz.data();
+  double* __restrict txa = g.tx.data();
+  double* __restrict tya = g.ty.data();
+  double* __restrict tza = g.tz.data();
+  std::uint32_t lo = s.lo, hi = s.hi;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::uint32_t i = cip[c], j = pj[ckp[c]];
+    const double ri = rad[i], rj = rad[j];
+    fxa[i] += ofx[c], fya[i] += ofy[c], fza[i] += ofz[c];
+    txa[i] -= ri * ocx[c], tya[i] -= ri * ocy[c], tza[i] -= ri * ocz[c];
+    if (j < end) {
+      fxa[j] -= ofx[c], fya[j] -= ofy[c], fza[j] -= ofz[c];
+      txa[j] -= rj * ocx[c], tya[j] -= rj * ocy[c], tza[j] -= rj * ocz[c];
+    } else {
+      s.fx[j] -= ofx[c], s.fy[j] -= ofy[c], s.fz[j] -= ofz[c];
+      s.tx[j] -= rj * ocx[c], s.ty[j] -= rj * ocy[c], s.tz[j] -= rj * ocz[c];
+      lo = std::min(lo, j), hi = std::max(hi, j + 1);
+    }
+  }
+  s.lo = lo, s.hi = hi;
+  s.dissipation += dissipation;
+  s.elastic += elastic;
+  s.max_overlap = max_overlap;
+  s.pair_contacts += nc;
+}
+
 template <bool kPeriodic>
 void dispatch_flags(GrainStore& g, const NeighbourList& nl, const ContactTable& t, ForceFlags f,
                     std::uint32_t b, std::uint32_t e, ThreadScratch& s) {
   if (f.energy && f.pressure) return pair_kernel<kPeriodic, true, true>(g, nl, t, b, e, s);
-  if (f.energy) return pair_kernel<kPeriodic, true, false>(g, nl, t, b, e, s);
   if (f.pressure) return pair_kernel<kPeriodic, false, true>(g, nl, t, b, e, s);
-  pair_kernel<kPeriodic, false, false>(g, nl, t, b, e, s);
+  if (f.energy) return pair_kernel_batched<kPeriodic, true>(g, nl, t, b, e, s);
+  pair_kernel_batched<kPeriodic, false>(g, nl, t, b, e, s);
 }
 
 } // namespace

@@ -51,6 +51,7 @@ Scene paper60(int threads) {
   s.channel.taper_angle_deg = 60;
   s.species.small_count = 5000, s.species.big_count = 1825;
   s.integration.threads = threads;
+  if (const char* skin = std::getenv("RATCHET_BENCH_SKIN")) s.integration.skin = std::atof(skin);
   s.build();
   return s;
 }
