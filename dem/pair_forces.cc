@@ -37,101 +37,14 @@ void ThreadScratch::reset_counters() {
 
 namespace {
 
+inline double squared_norm(double dx, double dy, double dz) { return dx * dx + dy * dy + dz * dz; }
+
+/// Pair forces in three passes, so that the arithmetic vectorises: (1) fine search over the
+/// candidates, collecting the contacts; (2) the contact law for all contacts in SIMD lanes,
+/// into per-contact buffers; (3) scalar accumulation onto the grains (and, on sampling steps,
+/// the big-on-small interface contacts).
 template <bool kPeriodic, bool kEnergy, bool kPressure>
 void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                 std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-  const double* __restrict wx = g.wx.data();
-  const double* __restrict wy = g.wy.data();
-  const double* __restrict wz = g.wz.data();
-  const double* __restrict rad = g.radius.data();
-  const Species* __restrict sp = g.species.data();
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict fz = g.fz.data();
-  double* __restrict tx = g.tx.data();
-  double* __restrict ty = g.ty.data();
-  double* __restrict tz = g.tz.data();
-  const std::uint32_t* __restrict start = nl.pair_start.data();
-  const std::uint32_t* __restrict pj = nl.pair_j.data();
-  const double* __restrict shift = kPeriodic ? nl.pair_shift.data() : nullptr;
-  double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
-  std::uint64_t contacts = 0;
-  std::uint32_t lo = s.lo, hi = s.hi;
-
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = pj[k];
-      const double dx = xi - x[j];
-      const double dy = kPeriodic ? yi - y[j] - shift[k] : yi - y[j];
-      const double dz = zi - z[j];
-      const double rs = ri + rad[j];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rs * rs) continue;
-      const double d = std::sqrt(d2), inv = 1.0 / d;
-      const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = rs - d;
-      const double rj = rad[j];
-      // Contact-point velocity of i relative to j: v_i - v_j - (r_i w_i + r_j w_j) x n.
-      const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
-                   az = ri * wz[i] + rj * wz[j];
-      const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
-      const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
-      const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
-      double cfx, cfy, cfz;
-      contact_force<kEnergy>(table.pair[sp[i] + sp[j]], delta, nx, ny, nz, ux, uy, uz, cfx, cfy,
-                             cfz, &dissipation);
-      ++contacts;
-      if constexpr (kEnergy) elastic += 0.5 * table.pair[sp[i] + sp[j]].k_n * delta * delta;
-      max_overlap = std::max(max_overlap, delta * table.inv_min_diameter[sp[i] + sp[j]]);
-      // Torque about each centre from the force at the contact point: -r (n x F).
-      const double cx = ny * cfz - nz * cfy, cy = nz * cfx - nx * cfz, cz = nx * cfy - ny * cfx;
-      fxi += cfx, fyi += cfy, fzi += cfz;
-      txi -= ri * cx, tyi -= ri * cy, tzi -= ri * cz;
-      if (j < end) {
-        fx[j] -= cfx, fy[j] -= cfy, fz[j] -= cfz;
-        tx[j] -= rj * cx, ty[j] -= rj * cy, tz[j] -= rj * cz;
-      } else {
-        s.fx[j] -= cfx, s.fy[j] -= cfy, s.fz[j] -= cfz;
-        s.tx[j] -= rj * cx, s.ty[j] -= rj * cy, s.tz[j] -= rj * cz;
-        lo = std::min(lo, j), hi = std::max(hi, j + 1);
-      }
-      if constexpr (kPressure) {
-        if (sp[i] != sp[j]) {
-          const bool i_big = sp[i] == big;
-          const bool big_above = i_big ? dz > 0 : dz < 0;
-          if (big_above) {
-            // Contact point lies r_i along -n from grain i.
-            const double py = yi - ri * ny, pz = zi - ri * nz;
-            const double down = i_big ? -cfz : cfz; // force on small grain, downward positive
-            s.interface.push_back({i_big ? j : i, i_big ? i : j, py, pz, down});
-          }
-        }
-      }
-    }
-    fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
-    tx[i] += txi, ty[i] += tyi, tz[i] += tzi;
-  }
-  s.lo = lo, s.hi = hi;
-  s.dissipation += dissipation;
-  s.elastic += elastic;
-  s.max_overlap = max_overlap;
-  s.pair_contacts += contacts;
-}
-
-
-/// The same forces in three passes, so that the arithmetic vectorises: (1) fine search over
-/// the candidates, collecting the contacts; (2) the contact law for all contacts in SIMD
-/// lanes, into per-contact buffers; (3) scalar accumulation onto the grains. Used on every
-/// step that does not sample the interfacial pressure.
-template <bool kPeriodic, bool kEnergy>
-void pair_kernel_batched(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
                          std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
@@ -174,10 +87,7 @@ void pair_kernel_batched(GrainStore& g, const NeighbourList& nl, const ContactTa
   double* __restrict ocx = s.ccx.data();
   double* __restrict ocy = s.ccy.data();
   double* __restrict ocz = s.ccz.data();
-  const double kn[3] = {table.pair[0].k_n, table.pair[1].k_n, table.pair[2].k_n};
-  const double cn[3] = {table.pair[0].c_n, table.pair[1].c_n, table.pair[2].c_n};
-  const double ct[3] = {table.pair[0].c_t, table.pair[1].c_t, table.pair[2].c_t};
-  const double mu[3] = {table.pair[0].mu, table.pair[1].mu, table.pair[2].mu};
+  const ContactCoefficients* coeff = table.pair;
   const double* inv_d = table.inv_min_diameter;
   double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
 #pragma omp simd reduction(+ : dissipation, elastic) reduction(max : max_overlap)
@@ -194,21 +104,12 @@ void pair_kernel_batched(GrainStore& g, const NeighbourList& nl, const ContactTa
     const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
     const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
     const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
-    // The contact law of contact_law.h, written out branch-free for the SIMD lanes.
-    const double vn = ux * nx + uy * ny + uz * nz;
-    const double fn = std::max(0.0, kn[type] * delta - cn[type] * vn);
-    const double tx = ux - vn * nx, ty = uy - vn * ny, tz = uz - vn * nz;
-    const double vt2 = tx * tx + ty * ty + tz * tz;
-    const double cap = mu[type] * fn, visc = ct[type];
-    const double gamma = visc * visc * vt2 > cap * cap ? cap / std::sqrt(vt2) : visc;
-    const double fx = fn * nx - gamma * tx, fy = fn * ny - gamma * ty, fz = fn * nz - gamma * tz;
+    double fx, fy, fz;
+    contact_force<kEnergy>(coeff[type], delta, nx, ny, nz, ux, uy, uz, fx, fy, fz, &dissipation);
     ofx[c] = fx, ofy[c] = fy, ofz[c] = fz;
     ocx[c] = ny * fz - nz * fy, ocy[c] = nz * fx - nx * fz, ocz[c] = nx * fy - ny * fx;
     max_overlap = std::max(max_overlap, delta * inv_d[type]);
-    if constexpr (kEnergy) {
-      dissipation += -fn * vn + kn[type] * delta * vn + gamma * vt2;
-      elastic += 0.5 * kn[type] * delta * delta;
-    }
+    if constexpr (kEnergy) elastic += 0.5 * coeff[type].k_n * delta * delta;
   }
 
   // (3) Accumulate: force F on i and -F on j, torque -r (n x F) on both.
@@ -232,6 +133,18 @@ void pair_kernel_batched(GrainStore& g, const NeighbourList& nl, const ContactTa
       s.tx[j] -= rj * ocx[c], s.ty[j] -= rj * ocy[c], s.tz[j] -= rj * ocz[c];
       lo = std::min(lo, j), hi = std::max(hi, j + 1);
     }
+    if constexpr (kPressure) {
+      const Species si = sp[i], sj = sp[j];
+      const double dz = z[i] - z[j];
+      if (si != sj && (si == big ? dz > 0 : dz < 0)) { // big grain above small grain
+        const double dy = kPeriodic ? y[i] - y[j] - shift[ckp[c]] : y[i] - y[j];
+        const double d = std::sqrt(squared_norm(x[i] - x[j], dy, dz));
+        // Contact point r_i along -n from grain i; downward force on the small grain positive.
+        const double py = y[i] - ri * dy / d, pz = z[i] - ri * dz / d;
+        const double down = si == big ? ofz[c] : -ofz[c]; // ofz: force on grain i
+        s.interface.push_back({si == big ? j : i, si == big ? i : j, py, pz, down});
+      }
+    }
   }
   s.lo = lo, s.hi = hi;
   s.dissipation += dissipation;
@@ -244,9 +157,9 @@ template <bool kPeriodic>
 void dispatch_flags(GrainStore& g, const NeighbourList& nl, const ContactTable& t, ForceFlags f,
                     std::uint32_t b, std::uint32_t e, ThreadScratch& s) {
   if (f.energy && f.pressure) return pair_kernel<kPeriodic, true, true>(g, nl, t, b, e, s);
+  if (f.energy) return pair_kernel<kPeriodic, true, false>(g, nl, t, b, e, s);
   if (f.pressure) return pair_kernel<kPeriodic, false, true>(g, nl, t, b, e, s);
-  if (f.energy) return pair_kernel_batched<kPeriodic, true>(g, nl, t, b, e, s);
-  pair_kernel_batched<kPeriodic, false>(g, nl, t, b, e, s);
+  pair_kernel<kPeriodic, false, false>(g, nl, t, b, e, s);
 }
 
 } // namespace

@@ -9,6 +9,7 @@ add_executable(dem_tests
   dem/test_geometry.cc
   dem/test_resting_bed.cc
   dem/test_determinism.cc
+  dem/test_interfacial_pressure.cc
 )
 target_link_libraries(dem_tests PRIVATE ratchet_dem GTest::gtest_main)
 # One thread per test process: ctest -j2 runs two at once on the 2 CI cores, and spinning

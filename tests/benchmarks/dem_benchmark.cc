@@ -152,7 +152,7 @@ struct Measure {
       wall_seconds;
 };
 
-Measure accuracy_point(double k_n, double spc, double cycles) {
+Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
   Measure m{};
   // Binary small-small impact at unit speed, gravity off.
   {
@@ -180,39 +180,47 @@ Measure accuracy_point(double k_n, double spc, double cycles) {
     const auto c = make_coefficients(s.contact, me);
     m.restitution_error = e - NormalImpactTheory(c.k_n, c.c_n, me).clamped_restitution();
   }
-  // The default (half-scale) case, settled at this k_n, shaken for `cycles` at 105 rpm.
-  Scene s;
-  s.contact.normal_stiffness = k_n;
-  s.integration.steps_per_collision = spc;
-  s.integration.threads = 2;
-  s.build();
-  InitialStateParameters init;
-  insert_random(*s.system, s.species, init);
-  s.system->prepare();
-  {
-    // Settle with the paper's step so every point starts from a comparable bed.
-    const double dt = s.system->dt();
-    s.system->set_dt(s.system->collision_time() / 50);
-    settle(*s.system, init);
-    s.system->set_dt(dt);
-  }
-  RunParameters run;
-  run.cycles = cycles, run.snapshot_interval = 0, run.checkpoint_interval = 0;
-  run.progress_interval = 1e9;
-  DiagnosticsParameters diag;
-  diag.samples_per_cycle = 20;
-  RunObserver quiet;
-  ShakingRun r(*s.system, run, diag, quiet);
+  // The default (half-scale) case, settled at this k_n and shaken for `cycles` at 105 rpm:
+  // axially periodic for the wall push (no end walls to balance it), closed for the drift.
   const double t0 = now();
-  r.start();
-  r.run();
+  for (bool periodic : {true, false}) {
+    Scene s;
+    s.contact.normal_stiffness = k_n;
+    s.integration.steps_per_collision = spc;
+    s.integration.threads = 2;
+    s.channel.periodic = periodic;
+    s.build();
+    InitialStateParameters init;
+    init.seed = seed;
+    insert_random(*s.system, s.species, init);
+    s.system->prepare();
+    {
+      // Settle with the paper's step so every point starts from a comparable bed.
+      const double dt = s.system->dt();
+      s.system->set_dt(s.system->collision_time() / 50);
+      settle(*s.system, init);
+      s.system->set_dt(dt);
+    }
+    RunParameters run;
+    run.cycles = cycles, run.snapshot_interval = 0, run.checkpoint_interval = 0;
+    run.progress_interval = 1e9;
+    DiagnosticsParameters diag;
+    diag.samples_per_cycle = 20;
+    RunObserver quiet;
+    ShakingRun r(*s.system, run, diag, quiet);
+    r.start();
+    r.run();
+    const auto& ts = r.state().series;
+    if (periodic) {
+      m.wall_push_small = ts.window_mean("wall_push_small", 0.05, cycles);
+      m.wall_push_big = ts.window_mean("wall_push_big", 0.05, cycles);
+    } else {
+      const int cs = ts.column("small_centroid"), cb = ts.column("big_centroid");
+      m.drift_small = ts.rows.back()[cs] - ts.rows.front()[cs];
+      m.drift_big = ts.rows.back()[cb] - ts.rows.front()[cb];
+    }
+  }
   m.wall_seconds = now() - t0;
-  const auto& ts = r.state().series;
-  m.wall_push_small = ts.window_mean("wall_push_small", 0.05, cycles);
-  m.wall_push_big = ts.window_mean("wall_push_big", 0.05, cycles);
-  const int cs = ts.column("small_centroid"), cb = ts.column("big_centroid");
-  m.drift_small = ts.rows.back()[cs] - ts.rows.front()[cs];
-  m.drift_big = ts.rows.back()[cb] - ts.rows.front()[cb];
   return m;
 }
 
@@ -221,8 +229,9 @@ void accuracy(double cycles) {
               cycles);
   std::printf("baseline: k_n = 1e6, dt = t_c/100. e_err: effective restitution minus the clamped "
               "closed form; overlap: peak small-small overlap at impact speed 1 (d_s units);\n"
-              "push: cycle-averaged axial wall force per unit mass [g] per species; drift: "
-              "centroid displacement over the run [d_s]\n\n");
+              "push: cycle-averaged axial wall force per unit mass [g] per species in the axially "
+              "periodic channel; drift: centroid displacement over the run in the closed channel "
+              "[d_s]; wall_s: both shaken runs\n\n");
   const Measure ref = accuracy_point(1e6, 100, cycles);
   std::printf("%-6s %-6s %10s %9s %9s %9s %9s %9s %9s %9s %8s %7s\n", "k_n", "dt", "e_err",
               "overlap", "push_s", "push_b", "dpush_s", "dpush_b", "ddrift_s", "ddrift_b", "wall_s",
@@ -236,6 +245,9 @@ void accuracy(double cycles) {
     std::fflush(stdout);
   };
   print(1e6, 100, ref);
+  std::printf("noise floor: the reference with another seed (differences below this are not "
+              "resolved by %.1f cycles)\n", cycles);
+  print(1e6, 100, accuracy_point(1e6, 100, cycles, 2));
   for (double k : {1e4, 1e5, 1e6})
     for (double spc : {10.0, 20.0, 50.0, 100.0}) {
       if (k == 1e6 && spc == 100.0) continue;
