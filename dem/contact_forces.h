@@ -44,6 +44,7 @@ struct ThreadScratch {
   std::vector<InterfaceContact> interface;
   // Per-contact buffers of the batched pair kernel: pair and list index, force, n x force.
   std::vector<std::uint32_t> contact_i, contact_k;
+  std::vector<std::int32_t> contact_type;
   std::vector<double> cfx, cfy, cfz, ccx, ccy, ccz;
   void resize(std::size_t n);
   void clear_scratch();

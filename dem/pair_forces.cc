@@ -55,9 +55,11 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   const double* __restrict shift = kPeriodic ? nl.pair_shift.data() : nullptr;
 
   // (1) Fine search.
+  const Species* __restrict sp = g.species.data();
   auto& ci = s.contact_i;
   auto& ck = s.contact_k;
-  ci.clear(), ck.clear();
+  auto& ctype = s.contact_type;
+  ci.clear(), ck.clear(), ctype.clear();
   for (std::uint32_t i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
     for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
@@ -65,7 +67,8 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
       const double dx = xi - x[j], dz = zi - z[j];
       const double dy = kPeriodic ? yi - y[j] - shift[k] : yi - y[j];
       const double rs = ri + rad[j];
-      if (dx * dx + dy * dy + dz * dz < rs * rs) ci.push_back(i), ck.push_back(k);
+      if (dx * dx + dy * dy + dz * dz < rs * rs)
+        ci.push_back(i), ck.push_back(k), ctype.push_back(sp[i] + sp[j]);
     }
   }
   const std::size_t nc = ci.size();
@@ -78,8 +81,8 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   const double* __restrict wx = g.wx.data();
   const double* __restrict wy = g.wy.data();
   const double* __restrict wz = g.wz.data();
-  const Species* __restrict sp = g.species.data();
   const std::uint32_t* __restrict cip = ci.data();
+  const std::int32_t* __restrict ctp = ctype.data(); // gathers of bytes do not vectorise
   const std::uint32_t* __restrict ckp = ck.data();
   double* __restrict ofx = s.cfx.data();
   double* __restrict ofy = s.cfy.data();
@@ -87,8 +90,11 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   double* __restrict ocx = s.ccx.data();
   double* __restrict ocy = s.ccy.data();
   double* __restrict ocz = s.ccz.data();
-  const ContactCoefficients* coeff = table.pair;
-  const double* inv_d = table.inv_min_diameter;
+  // Coefficients as plain arrays indexed by contact type: gathers from them vectorise.
+  double kn[3], cn[3], ct[3], mu[3], inv_d[3];
+  for (int t = 0; t < 3; ++t)
+    kn[t] = table.pair[t].k_n, cn[t] = table.pair[t].c_n, ct[t] = table.pair[t].c_t,
+    mu[t] = table.pair[t].mu, inv_d[t] = table.inv_min_diameter[t];
   double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
 #pragma omp simd reduction(+ : dissipation, elastic) reduction(max : max_overlap)
   for (std::size_t c = 0; c < nc; ++c) {
@@ -98,18 +104,20 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
     const double ri = rad[i], rj = rad[j];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / d;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = ri + rj - d;
-    const int type = sp[i] + sp[j];
+    const int type = ctp[c];
     const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
                  az = ri * wz[i] + rj * wz[j];
     const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
     const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
     const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
     double fx, fy, fz;
-    contact_force<kEnergy>(coeff[type], delta, nx, ny, nz, ux, uy, uz, fx, fy, fz, &dissipation);
+    const ContactCoefficients coefficients{kn[type], cn[type], ct[type], mu[type]};
+    contact_force<kEnergy>(coefficients, delta, nx, ny, nz, ux, uy, uz, fx, fy, fz,
+                           &dissipation);
     ofx[c] = fx, ofy[c] = fy, ofz[c] = fz;
     ocx[c] = ny * fz - nz * fy, ocy[c] = nz * fx - nx * fz, ocz[c] = nx * fy - ny * fx;
     max_overlap = std::max(max_overlap, delta * inv_d[type]);
-    if constexpr (kEnergy) elastic += 0.5 * coeff[type].k_n * delta * delta;
+    if constexpr (kEnergy) elastic += 0.5 * kn[type] * delta * delta;
   }
 
   // (3) Accumulate: force F on i and -F on j, torque -r (n x F) on both.
