@@ -13,7 +13,7 @@ target_include_directories(ratchet_io SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
 target_link_libraries(ratchet_io PUBLIC ratchet_dem ${DEAL_II_LIBRARIES_RELEASE} ${HDF5_C_LIBRARIES}
                                         MPI::MPI_C)
 
-add_library(ratchet_jobs dem_job.cc)
+add_library(ratchet_jobs dem_job.cc run_summary.cc)
 target_include_directories(ratchet_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(ratchet_jobs PUBLIC ratchet_io)

@@ -60,8 +60,7 @@ void BroadSearch::sort_into_cells(GrainStore& g) {
   double cy, y_lo;
   if (periodic) {
     ncy = static_cast<int>(L / cell_);
-    if (ncy < 3)
-      throw std::invalid_argument("periodic channel shorter than three search cells");
+    if (ncy < 3) throw std::invalid_argument("periodic channel shorter than three search cells");
     cy = L / ncy, y_lo = 0;
   } else {
     y_lo = -cell_;

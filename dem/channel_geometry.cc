@@ -16,7 +16,8 @@ void ChannelParameters::declare(ParameterRegistry& r) {
   r.add_choice("layout", layout, {"regular", "staggered", "polyline file"},
                "regular: both sidewalls in phase; staggered: the right sidewall pattern is offset "
                "axially by 'offset'; polyline file: sidewalls read from 'sidewall file'.");
-  r.add("sections", sections, "-", 1, 1000, "Number n of trapezoidal sections (1: single trapezium).");
+  r.add("sections", sections, "-", 1, 1000,
+        "Number n of trapezoidal sections (1: single trapezium).");
   r.add("section length", section_length, "d_s", 1.0, 1e4, "Axial length L_s of a section.");
   r.add("lower width", lower_width, "d_s", 1.0, 1e4, "Width l_w at the narrow end of a section.");
   r.add("taper angle", taper_angle_deg, "degrees", 1.0, 89.0,
@@ -35,21 +36,21 @@ void ChannelParameters::declare(ParameterRegistry& r) {
 
 void ChannelParameters::validate() const {
   if (layout == "staggered" && offset > 0.5 * section_length)
-    throw std::invalid_argument("channel/offset = " + std::to_string(offset) +
-                                " is outside the allowed range [0, L_s/2 = " +
-                                std::to_string(0.5 * section_length) + "]");
+    throw std::invalid_argument(
+        "channel/offset = " + std::to_string(offset) +
+        " is outside the allowed range [0, L_s/2 = " + std::to_string(0.5 * section_length) + "]");
   if (layout == "polyline file" && sidewall_file.empty())
     throw std::invalid_argument(
         "channel/sidewall file is empty but layout = polyline file needs a file");
 }
 
 double ChannelParameters::upper_width() const {
-  return lower_width + 2.0 * section_length / std::tan(units::radians_from_degrees(taper_angle_deg));
+  return lower_width +
+         2.0 * section_length / std::tan(units::radians_from_degrees(taper_angle_deg));
 }
 
 std::vector<std::pair<double, double>> sawtooth_polyline(double lw, double uw, double ls, int n,
-                                                         double shift, double sign,
-                                                         bool periodic) {
+                                                         double shift, double sign, bool periodic) {
   const double total = ls * n;
   auto half_width = [&](double y) {
     double phase = std::fmod(y - shift, ls);
@@ -61,8 +62,8 @@ std::vector<std::pair<double, double>> sawtooth_polyline(double lw, double uw, d
   std::vector<double> steps;
   for (int k = -1; k <= n + 1; ++k) {
     const double y = shift + k * ls;
-    const bool inside = periodic ? (y >= -1e-12 && y < total - 1e-12)
-                                 : (y > 1e-12 && y < total - 1e-12);
+    const bool inside =
+        periodic ? (y >= -1e-12 && y < total - 1e-12) : (y > 1e-12 && y < total - 1e-12);
     if (inside) steps.push_back(std::max(0.0, y));
   }
   if (steps.empty() || steps.front() > 1e-12) p.emplace_back(sign * half_width(0.0), 0.0);
@@ -107,8 +108,8 @@ ChannelGeometry::ChannelGeometry(const ChannelParameters& p)
     const double uw = p.upper_width();
     const double shift = p.layout == "staggered" ? p.offset : 0.0;
     left = sawtooth_polyline(p.lower_width, uw, p.section_length, p.sections, 0.0, -1.0, periodic_);
-    right = sawtooth_polyline(p.lower_width, uw, p.section_length, p.sections, shift, 1.0,
-                              periodic_);
+    right =
+        sawtooth_polyline(p.lower_width, uw, p.section_length, p.sections, shift, 1.0, periodic_);
   }
   build(std::move(left), std::move(right));
 }
@@ -173,8 +174,8 @@ void ChannelGeometry::build(std::vector<std::pair<double, double>> left,
   for (auto& p : v) x_min_ = std::min(x_min_, p.first), x_max_ = std::max(x_max_, p.first);
   for (double y = 0; y < length_; y += 0.25 * section_length())
     if (width(y) <= 0)
-      throw std::invalid_argument("channel: the sidewalls cross (width <= 0 at y = " +
-                                  std::to_string(y) + ")");
+      throw std::invalid_argument(
+          "channel: the sidewalls cross (width <= 0 at y = " + std::to_string(y) + ")");
 }
 
 double ChannelGeometry::polyline_x(const std::vector<std::pair<double, double>>& p, double y) {
@@ -185,18 +186,21 @@ double ChannelGeometry::polyline_x(const std::vector<std::pair<double, double>>&
     return p[k].first;
   }
   if (y >= p.back().second) return p.back().first;
-  auto it = std::upper_bound(p.begin(), p.end(), y,
-                             [](double yy, const std::pair<double, double>& q) {
-                               return yy < q.second;
-                             });
+  auto it =
+      std::upper_bound(p.begin(), p.end(), y,
+                       [](double yy, const std::pair<double, double>& q) { return yy < q.second; });
   const auto& b = *it;
   const auto& a = *(it - 1);
   const double dy = b.second - a.second;
   return a.first + (b.first - a.first) * (y - a.second) / dy;
 }
 
-double ChannelGeometry::left_x(double y) const { return polyline_x(left_, wrap(y)); }
-double ChannelGeometry::right_x(double y) const { return polyline_x(right_, wrap(y)); }
+double ChannelGeometry::left_x(double y) const {
+  return polyline_x(left_, wrap(y));
+}
+double ChannelGeometry::right_x(double y) const {
+  return polyline_x(right_, wrap(y));
+}
 
 double ChannelGeometry::wrap(double y) const {
   if (!periodic_) return y;

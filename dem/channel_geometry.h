@@ -11,15 +11,15 @@
 namespace ratchet::dem {
 
 struct ChannelParameters {
-  std::string layout = "regular"; ///< regular | staggered | polyline file
-  int sections = 2;               ///< n
+  std::string layout = "regular";  ///< regular | staggered | polyline file
+  int sections = 2;                ///< n
   double section_length = 12.5575; ///< L_s [d_s]; default case: the paper's 60-degree
   double lower_width = 7.0;        ///< l_w [d_s]    section at half scale
-  double taper_angle_deg = 60.0;  ///< alpha [degrees], between slanted wall and x
-  double offset = 0.0;            ///< l_o [d_s], staggered layout only
-  double wall_height = 40.0;      ///< sidewall and end-wall height [d_s]
-  bool periodic = false;          ///< axially periodic, no end walls
-  std::string sidewall_file;      ///< polyline file for layout = polyline file
+  double taper_angle_deg = 60.0;   ///< alpha [degrees], between slanted wall and x
+  double offset = 0.0;             ///< l_o [d_s], staggered layout only
+  double wall_height = 40.0;       ///< sidewall and end-wall height [d_s]
+  bool periodic = false;           ///< axially periodic, no end walls
+  std::string sidewall_file;       ///< polyline file for layout = polyline file
 
   void declare(ParameterRegistry& r);
   /// Throws std::invalid_argument naming the parameter, value and allowed range.
@@ -42,7 +42,7 @@ public:
                   bool periodic);
 
   const std::vector<WallSegment>& segments() const { return segments_; }
-  double length() const { return length_; }               ///< L_t
+  double length() const { return length_; }                     ///< L_t
   double section_length() const { return length_ / sections_; } ///< L_s
   int sections() const { return sections_; }
   double wall_height() const { return wall_height_; }
@@ -78,8 +78,7 @@ private:
 /// as polyline vertices over [0, L_t]; steps back to l_w at y = shift + k L_s.
 std::vector<std::pair<double, double>> sawtooth_polyline(double lower_width, double upper_width,
                                                          double section_length, int sections,
-                                                         double shift, double sign,
-                                                         bool periodic);
+                                                         double shift, double sign, bool periodic);
 
 /// Read "left x y" / "right x y" lines ('#' starts a comment). Throws on malformed input.
 void read_polyline_file(const std::string& path, std::vector<std::pair<double, double>>& left,

@@ -14,7 +14,9 @@ constexpr char kMagic[] = "RATCHET-CHECKPOINT-1";
 
 class Writer {
 public:
-  template <class T> void put(const T& v) { out_.write(reinterpret_cast<const char*>(&v), sizeof v); }
+  template <class T> void put(const T& v) {
+    out_.write(reinterpret_cast<const char*>(&v), sizeof v);
+  }
   template <class T> void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
     out_.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());

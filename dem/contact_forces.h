@@ -39,7 +39,7 @@ struct ThreadScratch {
   double wall_force_x = 0;      ///< sum of wall forces along x (lab-frame wall power / V)
   double base_force_z = 0;      ///< sum of base-plane forces along z
   double max_overlap = 0;       ///< largest overlap / diameter of the smaller partner
-  double wall_push[2] = {0, 0}; ///< axial (y) wall force per species, summed over steps
+  double wall_push[2] = {0, 0}; ///< axial (y) force of side and end walls per species, summed
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
   // Per-contact buffers of the batched pair kernel: pair and list index, force, n x force.

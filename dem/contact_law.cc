@@ -37,7 +37,9 @@ NormalImpactTheory::NormalImpactTheory(double k_n, double c_n, double m_e) {
   omega = std::sqrt(omega0 * omega0 - beta * beta);
 }
 
-double NormalImpactTheory::unclamped_duration() const { return units::pi / omega; }
+double NormalImpactTheory::unclamped_duration() const {
+  return units::pi / omega;
+}
 
 double NormalImpactTheory::clamped_duration() const {
   // Force k delta + c delta' vanishes where tan(omega t) = -2 beta omega/(omega^2 - beta^2).

@@ -10,10 +10,10 @@
 namespace ratchet::dem {
 
 struct ContactParameters {
-  double normal_stiffness = 1e6;   ///< k_n [rho_s g d_s^2]
-  double restitution = 0.8;        ///< nominal e_n of the unclamped law [-]
-  double friction = 0.3;           ///< Coulomb mu [-]
-  double tangential_ratio = 1.0;   ///< c_t / c_n [-]; the paper uses 1
+  double normal_stiffness = 1e6; ///< k_n [rho_s g d_s^2]
+  double restitution = 0.8;      ///< nominal e_n of the unclamped law [-]
+  double friction = 0.3;         ///< Coulomb mu [-]
+  double tangential_ratio = 1.0; ///< c_t / c_n [-]; the paper uses 1
 
   void declare(ParameterRegistry& r);
 };
@@ -29,16 +29,18 @@ struct ContactCoefficients {
 ContactCoefficients make_coefficients(const ContactParameters& p, double effective_mass);
 
 /// Effective mass of a pair; a wall is a pair with infinite mass (m_e = m_i).
-inline double effective_mass(double m_i, double m_j) { return m_i * m_j / (m_i + m_j); }
+inline double effective_mass(double m_i, double m_j) {
+  return m_i * m_j / (m_i + m_j);
+}
 
 /// Closed forms of the clamped linear spring-dashpot law (Schwager & Poeschel 2007), with
 /// beta = c_n/(2 m_e), omega_0 = sqrt(k_n/m_e), omega = sqrt(omega_0^2 - beta^2).
 struct NormalImpactTheory {
   double beta, omega0, omega;
   NormalImpactTheory(double k_n, double c_n, double m_e);
-  double unclamped_duration() const;  ///< pi/omega: overlap returns to zero
-  double clamped_duration() const;    ///< force returns to zero
-  double clamped_restitution() const; ///< exp(-beta t_c), clamped
+  double unclamped_duration() const;              ///< pi/omega: overlap returns to zero
+  double clamped_duration() const;                ///< force returns to zero
+  double clamped_restitution() const;             ///< exp(-beta t_c), clamped
   double overlap(double t, double v0) const;      ///< delta(t) for impact speed v0
   double overlap_rate(double t, double v0) const; ///< d delta / dt
   double peak_overlap(double v0) const;           ///< max delta over the contact

@@ -82,8 +82,9 @@ public:
   double max_overlap() const;
   void reset_max_overlap();
   void restore_max_overlap(double m); ///< from a checkpoint
-  /// Axial wall force per unit mass on each species, averaged over the steps since the last
-  /// call (the period-averaged wall push of the closures); resets the running sums.
+  /// Axial force of the side and end walls (not the base) per unit mass on each species,
+  /// averaged over the steps since the last call: the period-averaged wall push of the
+  /// closures (use a periodic channel to exclude end walls). Resets the running sums.
   std::array<double, 2> take_wall_push();
   /// Per-thread running sums and their step count, for exact checkpoints.
   std::vector<double> wall_push_state() const;
@@ -96,9 +97,9 @@ public:
   const StageTimes& stage_times() const { return times_; }
 
 private:
-  void rebuild_team();                                   ///< by every thread of a team
+  void rebuild_team();                                            ///< by every thread of a team
   void force_phase(int thread, double at_time, ForceFlags flags); ///< own range, to scratch
-  void reduce_phase(int thread);                         ///< add other threads' scratch
+  void reduce_phase(int thread);                                  ///< add other threads' scratch
   void remove_lost_grains();
 
   SpeciesParameters species_;

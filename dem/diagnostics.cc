@@ -44,7 +44,8 @@ SegregationState measure_segregation(const GrainStore& g, const ChannelGeometry&
       if (y >= L - Ls) ++s.small_in_last_section;
     }
     const int layer = static_cast<int>(std::floor(g.z[i]));
-    if (layer >= 0 && layer < layers) lm[2 * layer + sp] += g.mass[i], lmy[2 * layer + sp] += g.mass[i] * y;
+    if (layer >= 0 && layer < layers)
+      lm[2 * layer + sp] += g.mass[i], lmy[2 * layer + sp] += g.mass[i] * y;
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.small_centroid = m[small] > 0 ? my[small] / m[small] : nan;
@@ -56,9 +57,9 @@ SegregationState measure_segregation(const GrainStore& g, const ChannelGeometry&
       s.scaled_shift.push_back(nan);
       continue;
     }
-    const std::size_t k = std::min(small_y.size() - 1,
-                                   static_cast<std::size_t>(std::ceil(p / 100.0 * small_y.size())) -
-                                       (p > 0 ? 1 : 0));
+    const std::size_t k =
+        std::min(small_y.size() - 1,
+                 static_cast<std::size_t>(std::ceil(p / 100.0 * small_y.size())) - (p > 0 ? 1 : 0));
     std::nth_element(small_y.begin(), small_y.begin() + k, small_y.end(), std::greater<double>());
     s.scaled_shift.push_back((L - small_y[k]) / Ls);
   }
@@ -77,8 +78,8 @@ EnergyState measure_energy(const DemSystem& system) {
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double ux = g.vx[i] + V; // lab-frame velocity
     e.kinetic_translational += 0.5 * g.mass[i] * (ux * ux + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
-    e.kinetic_rotational += 0.5 / g.inv_inertia[i] *
-                            (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
+    e.kinetic_rotational +=
+        0.5 / g.inv_inertia[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
     e.potential += g.mass[i] * g.z[i];
   }
   e.elastic = system.elastic_energy(); // from the last force evaluation with energy on

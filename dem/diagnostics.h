@@ -12,16 +12,16 @@
 namespace ratchet::dem {
 
 struct DiagnosticsParameters {
-  int samples_per_cycle = 20;                     ///< time-series rows per shaking cycle
-  bool segregation = true;                        ///< sigma_s, ybar_s, R_s
+  int samples_per_cycle = 20;                            ///< time-series rows per shaking cycle
+  bool segregation = true;                               ///< sigma_s, ybar_s, R_s
   std::vector<double> shift_percentages{2.5, 5, 10, 15}; ///< psi [%]
-  bool layerwise = false;                         ///< sigma_s^l(z) in bins one d_s high
-  int layers = 8;                                 ///< number of layer bins from z = 0
-  bool pressure = false;                          ///< interfacial pressure and its gradient
+  bool layerwise = false;                                ///< sigma_s^l(z) in bins one d_s high
+  int layers = 8;                                        ///< number of layer bins from z = 0
+  bool pressure = false;                                 ///< interfacial pressure and its gradient
   int pressure_bins_per_section = 10;
-  bool energy = false;                            ///< energy balance
-  double average_from_cycle = 0;                  ///< cycle-average window start
-  double average_to_cycle = -1;                   ///< window end; < 0 means the end of the run
+  bool energy = false;           ///< energy balance
+  double average_from_cycle = 0; ///< cycle-average window start
+  double average_to_cycle = -1;  ///< window end; < 0 means the end of the run
 
   void declare(ParameterRegistry& r);
 };

@@ -50,16 +50,16 @@ template <class T> void swap_remove(std::vector<T>& v, std::size_t i) {
 } // namespace
 
 void GrainStore::reorder(const std::vector<std::uint32_t>& order) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                  &radius, &mass, &inv_mass, &inv_inertia})
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass, &inv_mass, &inv_inertia})
     permute(*v, order);
   permute(species, order);
   permute(id, order);
 }
 
 void GrainStore::remove(std::size_t i) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
-                  &radius, &mass, &inv_mass, &inv_inertia})
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &radius,
+                  &mass, &inv_mass, &inv_inertia})
     swap_remove(*v, i);
   swap_remove(species, i);
   swap_remove(id, i);

@@ -35,8 +35,8 @@ struct GrainStore {
   std::vector<std::uint32_t> id; ///< stable identity across reordering
 
   std::size_t size() const { return x.size(); }
-  void add(const SpeciesParameters& sp, Species s, double px, double py, double pz,
-           double pvx = 0, double pvy = 0, double pvz = 0);
+  void add(const SpeciesParameters& sp, Species s, double px, double py, double pz, double pvx = 0,
+           double pvy = 0, double pvz = 0);
   /// Apply a permutation: new index k holds old grain order[k].
   void reorder(const std::vector<std::uint32_t>& order);
   /// Remove grain i (swap with the last one).

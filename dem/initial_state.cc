@@ -82,11 +82,13 @@ void insert_random(DemSystem& system, const SpeciesParameters& sp,
     for (int attempt = 0;; ++attempt) {
       if (attempt > 0 && attempt % 2000 == 0) top *= 1.1; // crowded: make the cloud taller
       const double x = rng.uniform(geo.x_min() + r, geo.x_max() - r);
-      const double y = rng.uniform(geo.periodic() ? 0.0 : r, geo.length() - (geo.periodic() ? 0 : r));
+      const double y =
+          rng.uniform(geo.periodic() ? 0.0 : r, geo.length() - (geo.periodic() ? 0 : r));
       const double z = rng.uniform(r, top - r);
       if (!geo.contains(x, y) || geo.wall_distance(x, y) < r * 1.001) continue;
       // Periodic channels: test the images too, via wrapped cell indices below.
-      const long long ix = std::floor(x / cell), iy = std::floor(y / cell), iz = std::floor(z / cell);
+      const long long ix = std::floor(x / cell), iy = std::floor(y / cell),
+                      iz = std::floor(z / cell);
       bool free = true;
       for (long long a = -1; a <= 1 && free; ++a)
         for (long long b = -1; b <= 1 && free; ++b)
@@ -96,7 +98,10 @@ void insert_random(DemSystem& system, const SpeciesParameters& sp,
             for (auto j : it->second) {
               const double dx = x - g.x[j], dy = y - g.y[j], dz = z - g.z[j];
               const double rr = r + g.radius[j];
-              if (dx * dx + dy * dy + dz * dz < rr * rr) { free = false; break; }
+              if (dx * dx + dy * dy + dz * dz < rr * rr) {
+                free = false;
+                break;
+              }
             }
           }
       if (free && geo.periodic()) {
@@ -145,10 +150,10 @@ void read_csv_state(DemSystem& system, const SpeciesParameters& sp, const std::s
     else if (std::abs(v[6] - sp.size_ratio) < 1e-6)
       s = big;
     else
-      throw std::invalid_argument("initial state/file = " + path + ": line " +
-                                  std::to_string(lineno) + " has diameter " +
-                                  std::to_string(v[6]) + ", expected 1 or grains/size ratio = " +
-                                  std::to_string(sp.size_ratio));
+      throw std::invalid_argument(
+          "initial state/file = " + path + ": line " + std::to_string(lineno) + " has diameter " +
+          std::to_string(v[6]) +
+          ", expected 1 or grains/size ratio = " + std::to_string(sp.size_ratio));
     g.add(sp, s, v[0], v[1], v[2], v[3], v[4], v[5]);
   }
 }

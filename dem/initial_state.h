@@ -15,10 +15,10 @@ struct InitialStateParameters {
   std::string source = "random"; ///< random | csv | hdf5
   std::string file;              ///< for csv / hdf5
   int seed = 1;
-  double insertion_packing = 0.25;    ///< solid fraction of the loose inserted cloud
-  bool settle = true;                 ///< settle under gravity before shaking
-  double settle_energy = 1e-5;        ///< kinetic energy per grain to stop settling [rho_s g d_s^4]
-  double settle_max_time = 100.0;     ///< give up settling after this time [sqrt(d_s/g)]
+  double insertion_packing = 0.25; ///< solid fraction of the loose inserted cloud
+  bool settle = true;              ///< settle under gravity before shaking
+  double settle_energy = 1e-5;     ///< kinetic energy per grain to stop settling [rho_s g d_s^4]
+  double settle_max_time = 100.0;  ///< give up settling after this time [sqrt(d_s/g)]
 
   void declare(ParameterRegistry& r);
 };

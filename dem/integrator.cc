@@ -47,15 +47,15 @@ DemSystem::DemSystem(const SpeciesParameters& species, const ContactParameters& 
 #else
               1
 #endif
-              ),
+                  ),
       skin_(integration.skin) {
 #ifdef _OPENMP
   threads_ = integration.threads > 0 ? integration.threads : omp_get_max_threads();
 #endif
   const double m_ss = effective_mass(species.mass(small), species.mass(small));
   // t_c as the paper's reference defines it: pi / sqrt(k_n/m_e - (c_n/2m_e)^2).
-  collision_time_ = NormalImpactTheory(table_.pair[0].k_n, table_.pair[0].c_n, m_ss)
-                        .unclamped_duration();
+  collision_time_ =
+      NormalImpactTheory(table_.pair[0].k_n, table_.pair[0].c_n, m_ss).unclamped_duration();
   dt_ = collision_time_ / integration.steps_per_collision;
   drive.amplitude = shaking.amplitude;
   drive.omega = shaking.omega();
@@ -66,8 +66,8 @@ DemSystem::DemSystem(const SpeciesParameters& species, const ContactParameters& 
 
 void DemSystem::remove_lost_grains() {
   for (std::size_t i = grains_.size(); i-- > 0;) {
-    const bool outside = grains_.z[i] < -grains_.radius[i] ||
-                         !geometry_.contains(grains_.x[i], grains_.y[i]);
+    const bool outside =
+        grains_.z[i] < -grains_.radius[i] || !geometry_.contains(grains_.x[i], grains_.y[i]);
     if (outside) {
       ++lost[grains_.species[i]];
       grains_.remove(i);
@@ -109,7 +109,9 @@ void DemSystem::evaluate_forces(ForceFlags flags) {
   }
 }
 
-void DemSystem::step(ForceFlags flags) { advance(1, flags, flags.pressure); }
+void DemSystem::step(ForceFlags flags) {
+  advance(1, flags, flags.pressure);
+}
 
 void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last) {
   if (n == 0) return;
@@ -123,7 +125,7 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
   {
     const int t = thread_id();
     GrainStore& g = grains_;
-    // Half kick and drift of grains [b, e); returns the largest squared displacement.
+    // Half kick and drift of grain i; returns its squared displacement since the last build.
     auto kick_drift = [&](std::uint32_t i) {
       const double im = g.inv_mass[i], ii = g.inv_inertia[i];
       g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;

@@ -2,7 +2,6 @@
 #include "interfacial_pressure.h"
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 

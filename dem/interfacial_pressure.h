@@ -10,13 +10,13 @@
 namespace ratchet::dem {
 
 struct PressureProfile {
-  std::vector<double> bin_y;         ///< bin centres
-  std::vector<double> collisional;   ///< P_c per bin
-  std::vector<double> kinetic;       ///< sigma^k_zz per bin
-  std::vector<double> section_mean;  ///< mean P_t per section
-  double gradient = 0;               ///< P' = dP/dy from a linear fit over the sections
-  double scaled_gradient = 0;        ///< P' / (rho A omega^2), rho = rho_s = 1
-  double kappa = 0;                  ///< 1 / scaled gradient
+  std::vector<double> bin_y;        ///< bin centres
+  std::vector<double> collisional;  ///< P_c per bin
+  std::vector<double> kinetic;      ///< sigma^k_zz per bin
+  std::vector<double> section_mean; ///< mean P_t per section
+  double gradient = 0;              ///< P' = dP/dy from a linear fit over the sections
+  double scaled_gradient = 0;       ///< P' / (rho A omega^2), rho = rho_s = 1
+  double kappa = 0;                 ///< 1 / scaled gradient
 };
 
 /// Bins of equal axial length, bins_per_section in each section; A_b is the bin's base area.

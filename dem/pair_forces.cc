@@ -37,7 +37,9 @@ void ThreadScratch::reset_counters() {
 
 namespace {
 
-inline double squared_norm(double dx, double dy, double dz) { return dx * dx + dy * dy + dz * dz; }
+inline double squared_norm(double dx, double dy, double dz) {
+  return dx * dx + dy * dy + dz * dz;
+}
 
 /// Pair forces in three passes, so that the arithmetic vectorises: (1) fine search over the
 /// candidates, collecting the contacts; (2) the contact law for all contacts in SIMD lanes,
@@ -45,7 +47,7 @@ inline double squared_norm(double dx, double dy, double dz) { return dx * dx + d
 /// the big-on-small interface contacts).
 template <bool kPeriodic, bool kEnergy, bool kPressure>
 void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                         std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
+                 std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
@@ -59,19 +61,27 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   auto& ci = s.contact_i;
   auto& ck = s.contact_k;
   auto& ctype = s.contact_type;
-  ci.clear(), ck.clear(), ctype.clear();
+  // Branch-free compaction: always write, advance only on contact (about half of the
+  // candidates touch, so a branch here would be mispredicted half of the time).
+  const std::size_t candidates = start[end] - start[begin];
+  if (ci.size() < candidates + 1)
+    ci.resize(candidates + 1), ck.resize(candidates + 1), ctype.resize(candidates + 1);
+  std::uint32_t* __restrict cio = ci.data();
+  std::uint32_t* __restrict cko = ck.data();
+  std::int32_t* __restrict cto = ctype.data();
+  std::size_t nc = 0;
   for (std::uint32_t i = begin; i < end; ++i) {
     const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+    const int si = sp[i];
     for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::uint32_t j = pj[k];
       const double dx = xi - x[j], dz = zi - z[j];
       const double dy = kPeriodic ? yi - y[j] - shift[k] : yi - y[j];
       const double rs = ri + rad[j];
-      if (dx * dx + dy * dy + dz * dz < rs * rs)
-        ci.push_back(i), ck.push_back(k), ctype.push_back(sp[i] + sp[j]);
+      cio[nc] = i, cko[nc] = k, cto[nc] = si + sp[j];
+      nc += dx * dx + dy * dy + dz * dz < rs * rs;
     }
   }
-  const std::size_t nc = ci.size();
   for (auto* v : {&s.cfx, &s.cfy, &s.cfz, &s.ccx, &s.ccy, &s.ccz}) v->resize(nc);
 
   // (2) Contact law, vectorised over contacts.
@@ -112,8 +122,7 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
     const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
     double fx, fy, fz;
     const ContactCoefficients coefficients{kn[type], cn[type], ct[type], mu[type]};
-    contact_force<kEnergy>(coefficients, delta, nx, ny, nz, ux, uy, uz, fx, fy, fz,
-                           &dissipation);
+    contact_force<kEnergy>(coefficients, delta, nx, ny, nz, ux, uy, uz, fx, fy, fz, &dissipation);
     ofx[c] = fx, ofy[c] = fy, ofz[c] = fz;
     ocx[c] = ny * fz - nz * fy, ocy[c] = nz * fx - nx * fz, ocz[c] = nx * fy - ny * fx;
     max_overlap = std::max(max_overlap, delta * inv_d[type]);

@@ -53,8 +53,8 @@ ShakingRun::ShakingRun(DemSystem& system, const RunParameters& run,
 }
 
 std::uint64_t ShakingRun::steps_for(double cycles) const {
-  return static_cast<std::uint64_t>(std::llround(cycles * 2.0 * 3.14159265358979323846 /
-                                                  system_.drive.omega / system_.dt()));
+  return static_cast<std::uint64_t>(
+      std::llround(cycles * 2.0 * 3.14159265358979323846 / system_.drive.omega / system_.dt()));
 }
 
 double ShakingRun::cycle() const {
@@ -84,8 +84,8 @@ void ShakingRun::setup_columns() {
     for (auto n : {"kinetic_translational", "kinetic_rotational", "potential", "elastic",
                    "wall_work", "body_work", "dissipated", "energy_balance_residual"})
       c.push_back(n);
-  for (auto n : {"wall_push_small", "wall_push_big", "max_overlap", "contacts", "lost_small",
-                 "lost_big"})
+  for (auto n :
+       {"wall_push_small", "wall_push_big", "max_overlap", "contacts", "lost_small", "lost_big"})
     c.push_back(n);
 }
 
@@ -145,15 +145,15 @@ void ShakingRun::sample() {
     const auto e = measure_energy(system_);
     if (state_.shaking_step == 0) state_.initial_energy = e.total();
     const auto& l = system_.ledger;
-    const double residual = e.total() - state_.initial_energy - l.wall_work - l.body_work + l.dissipated;
+    const double residual =
+        e.total() - state_.initial_energy - l.wall_work - l.body_work + l.dissipated;
     row.insert(row.end(), {e.kinetic_translational, e.kinetic_rotational, e.potential, e.elastic,
                            l.wall_work, l.body_work, l.dissipated, residual});
   }
   const auto push = system_.take_wall_push();
-  row.insert(row.end(), {push[0], push[1], system_.max_overlap(),
-                         static_cast<double>(system_.contacts()),
-                         static_cast<double>(system_.lost[0]),
-                         static_cast<double>(system_.lost[1])});
+  row.insert(row.end(),
+             {push[0], push[1], system_.max_overlap(), static_cast<double>(system_.contacts()),
+              static_cast<double>(system_.lost[0]), static_cast<double>(system_.lost[1])});
   system_.reset_max_overlap();
   state_.series.rows.push_back(std::move(row));
   observer_.on_sample(state_.series);

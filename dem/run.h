@@ -4,8 +4,8 @@
 // checkpoints and progress to an observer (the I/O layer), all at fixed step counts so that a
 // resumed run repeats the uninterrupted one.
 
-#include "diagnostics.h"
 #include "dem_system.h"
+#include "diagnostics.h"
 #include "interfacial_pressure.h"
 #include "parameter_registry.h"
 
@@ -16,10 +16,10 @@
 namespace ratchet::dem {
 
 struct RunParameters {
-  double cycles = 3;                ///< shaking cycles to run
-  double snapshot_interval = 1;     ///< cycles between particle snapshots, 0 = final only
-  double checkpoint_interval = 1;   ///< cycles between checkpoints, 0 = none
-  double progress_interval = 10;    ///< wall seconds between progress lines
+  double cycles = 3;              ///< shaking cycles to run
+  double snapshot_interval = 1;   ///< cycles between particle snapshots, 0 = final only
+  double checkpoint_interval = 1; ///< cycles between checkpoints, 0 = none
+  double progress_interval = 10;  ///< wall seconds between progress lines
 
   void declare(ParameterRegistry& r);
 };
@@ -49,14 +49,14 @@ public:
 
 /// Everything of a run besides the DEM system that a checkpoint must carry.
 struct RunState {
-  std::uint64_t shaking_step = 0;  ///< steps since shaking began
+  std::uint64_t shaking_step = 0;                  ///< steps since shaking began
   std::uint64_t initial_small_in_last_section = 0; ///< s_0 of R_s
-  double initial_energy = 0;       ///< lab-frame energy when shaking began (balance)
+  double initial_energy = 0; ///< lab-frame energy when shaking began (balance)
   int snapshots_written = 0;
   TimeSeries series;
   std::vector<double> pressure_bins_sum; ///< P_t per bin summed over window samples
   std::uint64_t pressure_bins_count = 0;
-  double wall_seconds = 0;         ///< spent in earlier (killed) parts of the run
+  double wall_seconds = 0; ///< spent in earlier (killed) parts of the run
 };
 
 class ShakingRun {

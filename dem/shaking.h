@@ -10,11 +10,11 @@
 namespace ratchet::dem {
 
 struct ShakingParameters {
-  double amplitude = 14.0;           ///< A [d_s] (7 cm with d_s = 5 mm)
-  double frequency_rpm = 105.0;      ///< N [rpm]
-  double small_diameter_mm = 5.0;    ///< d_s [mm], converts rpm to nondimensional omega
-  double small_axial_force = 0.0;    ///< extra axial body force on small grains [g]
-  double big_axial_force = 0.0;      ///< extra axial body force on big grains [g]
+  double amplitude = 14.0;        ///< A [d_s] (7 cm with d_s = 5 mm)
+  double frequency_rpm = 105.0;   ///< N [rpm]
+  double small_diameter_mm = 5.0; ///< d_s [mm], converts rpm to nondimensional omega
+  double small_axial_force = 0.0; ///< extra axial body force on small grains [g]
+  double big_axial_force = 0.0;   ///< extra axial body force on big grains [g]
 
   void declare(ParameterRegistry& r);
   double omega() const; ///< nondimensional angular frequency

@@ -18,8 +18,12 @@ inline double time_unit_s(double small_diameter_mm) {
 inline double angular_frequency_from_rpm(double rpm, double small_diameter_mm) {
   return 2.0 * pi * rpm / 60.0 * time_unit_s(small_diameter_mm);
 }
-inline double radians_from_degrees(double deg) { return deg * pi / 180.0; }
+inline double radians_from_degrees(double deg) {
+  return deg * pi / 180.0;
+}
 /// Length in millimetres to units of d_s.
-inline double length_from_mm(double mm, double small_diameter_mm) { return mm / small_diameter_mm; }
+inline double length_from_mm(double mm, double small_diameter_mm) {
+  return mm / small_diameter_mm;
+}
 
 } // namespace ratchet::units

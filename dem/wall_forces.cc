@@ -23,9 +23,9 @@ constexpr int kMaxTouches = 16;
 
 template <bool kEnergy>
 inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoefficients& c,
-                               double nx, double ny, double nz, double delta, double& fxi,
-                               double& fyi, double& fzi, double& txi, double& tyi, double& tzi,
-                               ThreadScratch& s) {
+                               bool base, double nx, double ny, double nz, double delta,
+                               double& fxi, double& fyi, double& fzi, double& txi, double& tyi,
+                               double& tzi, ThreadScratch& s) {
   const double r = g.radius[i];
   // Contact point velocity v - r w x n; the wall is at rest in the channel frame.
   const double ux = g.vx[i] - r * (g.wy[i] * nz - g.wz[i] * ny);
@@ -37,7 +37,7 @@ inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoef
   txi -= r * (ny * cfz - nz * cfy), tyi -= r * (nz * cfx - nx * cfz),
       tzi -= r * (nx * cfy - ny * cfx);
   s.max_overlap = std::max(s.max_overlap, delta / (2.0 * r));
-  s.wall_push[g.species[i]] += cfy;
+  if (!base) s.wall_push[g.species[i]] += cfy; // the push of side and end walls
   ++s.wall_contacts;
   if constexpr (kEnergy) s.wall_force_x += cfx, s.elastic += 0.5 * c.k_n * delta * delta;
 }
@@ -61,8 +61,8 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
       if (w == kBaseWall) {
         if (z < r) {
           const double before = fzi;
-          apply_wall_contact<kEnergy>(g, i, coeff, 0.0, 0.0, 1.0, r - z, fxi, fyi, fzi, txi, tyi,
-                                      tzi, s);
+          apply_wall_contact<kEnergy>(g, i, coeff, true, 0.0, 0.0, 1.0, r - z, fxi, fyi, fzi, txi,
+                                      tyi, tzi, s);
           s.base_force_z += fzi - before;
         }
         continue;
@@ -93,8 +93,8 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
         if (shadowed) continue;
       }
       const double d = std::sqrt(t.d2), inv = 1.0 / d;
-      apply_wall_contact<kEnergy>(g, i, coeff, t.ex * inv, t.ey * inv, t.ez * inv, r - d, fxi,
-                                  fyi, fzi, txi, tyi, tzi, s);
+      apply_wall_contact<kEnergy>(g, i, coeff, false, t.ex * inv, t.ey * inv, t.ez * inv, r - d,
+                                  fxi, fyi, fzi, txi, tyi, tzi, s);
     }
     g.fx[i] += fxi, g.fy[i] += fyi, g.fz[i] += fzi;
     g.tx[i] += txi, g.ty[i] += tyi, g.tz[i] += tzi;

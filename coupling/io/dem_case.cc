@@ -55,16 +55,15 @@ void DemCase::validate(const dem::ChannelGeometry& geometry) const {
                         species.big_count * species.mass(dem::big) / species.density_ratio;
   const double bed = volume / (0.6 * geometry.area(0, geometry.length()));
   if (bed >= channel.wall_height)
-    throw ParameterError("channel/wall height = " + num(channel.wall_height) +
-                         " is below the settled bed height " + num(bed) +
-                         " (grains volume / (0.6 x base area)); allowed: wall height > " + num(bed));
+    throw ParameterError(
+        "channel/wall height = " + num(channel.wall_height) + " is below the settled bed height " +
+        num(bed) + " (grains volume / (0.6 x base area)); allowed: wall height > " + num(bed));
   if (initial.source != "random") {
     if (initial.file.empty())
       throw ParameterError("initial state/file is empty but initial state/source = " +
                            initial.source + " needs a file");
     std::ifstream f(initial.file);
-    if (!f)
-      throw ParameterError("initial state/file = " + initial.file + " cannot be opened");
+    if (!f) throw ParameterError("initial state/file = " + initial.file + " cannot be opened");
   }
 }
 

@@ -3,11 +3,10 @@
 
 #include "checkpoint.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <hdf5.h>
 #include <sstream>
 #include <stdexcept>
 

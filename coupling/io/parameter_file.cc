@@ -64,23 +64,22 @@ void ParameterFile::declare(const std::string& name, const std::string& default_
   prm_.add_action(name, convert);
 }
 
-void ParameterFile::add(const std::string& name, double& value, const std::string& unit,
-                        double min, double max, const std::string& doc) {
+void ParameterFile::add(const std::string& name, double& value, const std::string& unit, double min,
+                        double max, const std::string& doc) {
   const std::string path = path_of(name);
   const std::string range = range_text(min, max);
-  declare(name, format_number(value),
-          doc + " [unit: " + unit + "; allowed: " + range + "; default: " + format_number(value) +
-              "]",
-          [&value, path, range, min, max](const std::string& s) {
-            double v;
-            if (!parse_double(s, v))
-              throw ParameterError(path + " = '" + trim(s) + "' is not a number (allowed " +
-                                   range + ")");
-            if (v < min || v > max)
-              throw ParameterError(path + " = " + trim(s) + " is outside the allowed range " +
-                                   range);
-            value = v;
-          });
+  declare(
+      name, format_number(value),
+      doc + " [unit: " + unit + "; allowed: " + range + "; default: " + format_number(value) + "]",
+      [&value, path, range, min, max](const std::string& s) {
+        double v;
+        if (!parse_double(s, v))
+          throw ParameterError(path + " = '" + trim(s) + "' is not a number (allowed " + range +
+                               ")");
+        if (v < min || v > max)
+          throw ParameterError(path + " = " + trim(s) + " is outside the allowed range " + range);
+        value = v;
+      });
 }
 
 void ParameterFile::add(const std::string& name, int& value, const std::string& unit, int min,
@@ -113,7 +112,8 @@ void ParameterFile::add(const std::string& name, bool& value, const std::string&
             else if (t == "false" || t == "no")
               value = false;
             else
-              throw ParameterError(path + " = '" + t + "' is not a boolean (allowed: true | false)");
+              throw ParameterError(path + " = '" + t +
+                                   "' is not a boolean (allowed: true | false)");
           });
 }
 

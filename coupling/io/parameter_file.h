@@ -7,7 +7,6 @@
 #include "parameter_registry.h"
 
 #include <deal.II/base/parameter_handler.h>
-
 #include <stdexcept>
 #include <string>
 #include <vector>

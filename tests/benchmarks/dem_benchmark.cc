@@ -111,7 +111,8 @@ void throughput(std::uint64_t steps) {
                 threads, n, static_cast<unsigned long long>(steps), w, pss[threads], per_cycle,
                 s.shaking.period() / s.system->dt());
   }
-  std::printf("baseline 1 thread %.3g; ratio 2 threads / 1 thread = %.2f\n", pss[1], pss[2] / pss[1]);
+  std::printf("baseline 1 thread %.3g; ratio 2 threads / 1 thread = %.2f\n", pss[1],
+              pss[2] / pss[1]);
   std::printf("targets (issue 2): >= 2.8e7 at 1 thread, >= 5e7 at 2 threads; quoted LIGGGHTS 3.8 "
               "on this kind of machine: 1.35-1.44e7 (1 rank), 2.2-2.8e7 (2 ranks)\n");
 }
@@ -132,8 +133,9 @@ void scaling(std::uint64_t steps) {
     s.build();
     for (int c = 0; c < copies; ++c)
       for (std::size_t i = 0; i < g0.size(); ++i)
-        s.system->grains().add(s.species, g0.species[i], g0.x[i], g0.y[i] + c * base.geometry->length(),
-                               g0.z[i], g0.vx[i], g0.vy[i], g0.vz[i]);
+        s.system->grains().add(s.species, g0.species[i], g0.x[i],
+                               g0.y[i] + c * base.geometry->length(), g0.z[i], g0.vx[i], g0.vy[i],
+                               g0.vz[i]);
     s.system->prepare();
     const double n = static_cast<double>(s.system->grains().size());
     shake(*s.system, 1000);
@@ -141,9 +143,10 @@ void scaling(std::uint64_t steps) {
     const double w = shake(*s.system, k);
     const double cost = w / (n * k);
     if (copies == 1) cost1 = cost;
-    std::printf("%2dx: %7.0f grains, %6llu steps, %.3g s per particle-step (%.3g particle-steps/s), "
-                "ratio to 1x %.3f\n",
-                copies, n, static_cast<unsigned long long>(k), cost, 1 / cost, cost / cost1);
+    std::printf(
+        "%2dx: %7.0f grains, %6llu steps, %.3g s per particle-step (%.3g particle-steps/s), "
+        "ratio to 1x %.3f\n",
+        copies, n, static_cast<unsigned long long>(k), cost, 1 / cost, cost / cost1);
   }
 }
 
@@ -237,16 +240,18 @@ void accuracy(double cycles) {
               "overlap", "push_s", "push_b", "dpush_s", "dpush_b", "ddrift_s", "ddrift_b", "wall_s",
               "ratio");
   auto print = [&](double k, double spc, const Measure& m) {
-    std::printf("%-6.0e t_c/%-4.0f %+10.2e %9.2e %+9.4f %+9.4f %+9.4f %+9.4f %+9.3f %+9.3f %8.1f %7.3f\n",
-                k, spc, m.restitution_error, m.peak_overlap, m.wall_push_small, m.wall_push_big,
-                m.wall_push_small - ref.wall_push_small, m.wall_push_big - ref.wall_push_big,
-                m.drift_small - ref.drift_small, m.drift_big - ref.drift_big, m.wall_seconds,
-                m.wall_seconds / ref.wall_seconds);
+    std::printf(
+        "%-6.0e t_c/%-4.0f %+10.2e %9.2e %+9.4f %+9.4f %+9.4f %+9.4f %+9.3f %+9.3f %8.1f %7.3f\n",
+        k, spc, m.restitution_error, m.peak_overlap, m.wall_push_small, m.wall_push_big,
+        m.wall_push_small - ref.wall_push_small, m.wall_push_big - ref.wall_push_big,
+        m.drift_small - ref.drift_small, m.drift_big - ref.drift_big, m.wall_seconds,
+        m.wall_seconds / ref.wall_seconds);
     std::fflush(stdout);
   };
   print(1e6, 100, ref);
   std::printf("noise floor: the reference with another seed (differences below this are not "
-              "resolved by %.1f cycles)\n", cycles);
+              "resolved by %.1f cycles)\n",
+              cycles);
   print(1e6, 100, accuracy_point(1e6, 100, cycles, 2));
   for (double k : {1e4, 1e5, 1e6})
     for (double spc : {10.0, 20.0, 50.0, 100.0}) {
@@ -260,9 +265,12 @@ void accuracy(double cycles) {
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "throughput";
   const double arg = argc > 2 ? std::atof(argv[2]) : 0;
-  if (what == "throughput") throughput(arg > 0 ? static_cast<std::uint64_t>(arg) : 20000);
-  else if (what == "scaling") scaling(arg > 0 ? static_cast<std::uint64_t>(arg) : 8000);
-  else if (what == "accuracy") accuracy(arg > 0 ? arg : 2.0);
+  if (what == "throughput")
+    throughput(arg > 0 ? static_cast<std::uint64_t>(arg) : 20000);
+  else if (what == "scaling")
+    scaling(arg > 0 ? static_cast<std::uint64_t>(arg) : 8000);
+  else if (what == "accuracy")
+    accuracy(arg > 0 ? arg : 2.0);
   else {
     std::fprintf(stderr, "usage: dem_benchmark throughput|scaling|accuracy [n]\n");
     return 2;

@@ -3,10 +3,9 @@
 // exit code 2, and leaves no output folder behind.
 #include "dem_job.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <string>
 
 namespace ratchet {
@@ -46,7 +45,8 @@ void expect_clear_error(const Outcome& o, std::initializer_list<const char*> wor
   EXPECT_FALSE(o.dir_exists) << "an output folder was left behind";
   // One line, naming what is wrong.
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
-  for (const char* w : words) EXPECT_NE(o.err.find(w), std::string::npos) << "'" << w << "' missing in: " << o.err;
+  for (const char* w : words)
+    EXPECT_NE(o.err.find(w), std::string::npos) << "'" << w << "' missing in: " << o.err;
 }
 
 TEST(BadInput, UnknownKey) {
@@ -95,9 +95,9 @@ TEST(BadInput, MissingFiles) {
   expect_clear_error(run_with("", {}, "/nonexistent/case.prm"), {"/nonexistent/case.prm"});
   expect_clear_error(run_with("", {"initial state/source=csv", "initial state/file=/no/such.csv"}),
                      {"initial state/file", "/no/such.csv"});
-  expect_clear_error(run_with("", {"channel/layout=polyline file",
-                                   "channel/sidewall file=/no/walls.txt"}),
-                     {"channel/sidewall file", "/no/walls.txt"});
+  expect_clear_error(
+      run_with("", {"channel/layout=polyline file", "channel/sidewall file=/no/walls.txt"}),
+      {"channel/sidewall file", "/no/walls.txt"});
 }
 
 TEST(BadInput, ResumeWithoutCheckpoint) {

@@ -6,9 +6,8 @@
 #include "run.h"
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdio>
+#include <gtest/gtest.h>
 #include <string>
 
 namespace ratchet::dem {

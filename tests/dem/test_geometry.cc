@@ -5,11 +5,10 @@
 #include "test_support.h"
 #include "units.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <gtest/gtest.h>
 
 namespace ratchet::dem {
 namespace {
@@ -81,9 +80,11 @@ TEST(Geometry, PolylineFileReproducesTheGeneratedChannel) {
   {
     std::ofstream f(path);
     f << "# left then right\n";
-    for (auto& q : sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, -1, false))
+    for (auto& q :
+         sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, -1, false))
       f << "left " << q.first << " " << q.second << "\n";
-    for (auto& q : sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, 1, false))
+    for (auto& q :
+         sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, 1, false))
       f << "right " << q.first << " " << q.second << "\n";
   }
   auto q = p;
@@ -182,7 +183,8 @@ TEST(Geometry, ShakenAt130RpmLosesNoGrain) {
   double z_max = 0;
   for (int k = 0; k < steps; k += 1000) {
     sys.advance(1000);
-    for (std::size_t i = 0; i < sys.grains().size(); ++i) z_max = std::max(z_max, sys.grains().z[i]);
+    for (std::size_t i = 0; i < sys.grains().size(); ++i)
+      z_max = std::max(z_max, sys.grains().z[i]);
   }
   sys.rebuild(); // counts grains that left
   EXPECT_EQ(sys.lost[0] + sys.lost[1], 0u);

@@ -7,9 +7,8 @@
 #include "interfacial_pressure.h"
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 namespace ratchet::dem {
 namespace {
@@ -42,7 +41,8 @@ TEST(InterfacialPressure, BigLayerWeightIsCarriedByTheInterface) {
   const GrainStore& g = sys.grains();
   double w_big = 0, lowest_big = 1e9;
   for (std::size_t i = 0; i < g.size(); ++i)
-    if (g.species[i] == big) w_big += g.mass[i], lowest_big = std::min(lowest_big, g.z[i] - g.radius[i]);
+    if (g.species[i] == big)
+      w_big += g.mass[i], lowest_big = std::min(lowest_big, g.z[i] - g.radius[i]);
   ASSERT_GT(lowest_big, 0.05) << "a big grain reached the base: the premise does not hold";
 
   // Average over 20 evaluations 200 steps apart: the residual motion of a settled bed

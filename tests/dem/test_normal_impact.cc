@@ -3,9 +3,8 @@
 // (Schwager & Poeschel 2007): effective restitution, contact duration and peak overlap.
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <vector>
 
 namespace ratchet::dem {
@@ -29,7 +28,7 @@ ImpactResult impact(Species a, Species b, bool wall, double steps_per_collision,
   if (wall) {
     g.add(s.species, a, 0, 20, ra, 0, 0, -v0);
   } else {
-    g.add(s.species, a, 0, 20 - ra, 50, 0, 0.5 * v0, 0); // just touching: the discrete
+    g.add(s.species, a, 0, 20 - ra, 50, 0, 0.5 * v0, 0);  // just touching: the discrete
     g.add(s.species, b, 0, 20 + rb, 50, 0, -0.5 * v0, 0); // problem is then linear in v0
   }
   sys.prepare();
@@ -98,7 +97,8 @@ TEST(NormalImpact, RestitutionDurationAndPeakOverlapAtDefaultStep) {
     // Verlet with a half-step-lagged dashpot has a first-order error of about beta*dt
     // (e changes by de/dt_c * dt = -beta e dt); we allow 2 beta dt e.
     const double dt = theory(small, small, false).unclamped_duration() / 50.0;
-    EXPECT_NEAR(r.restitution, t.clamped_restitution(), 2.0 * t.beta * dt * t.clamped_restitution());
+    EXPECT_NEAR(r.restitution, t.clamped_restitution(),
+                2.0 * t.beta * dt * t.clamped_restitution());
     EXPECT_NEAR(r.duration, t.clamped_duration(), 2.0 * dt);
     // Peak overlap: exact damped peak; the undamped v sqrt(m_e/k_n) bounds it from above.
     // The discrete peak is sampled once per step: error <= v0 * dt (overlap rate <= v0).

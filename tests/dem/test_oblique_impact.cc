@@ -16,9 +16,8 @@
 //    The test checks on a fine grid that sliding indeed persists after t*.
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 namespace ratchet::dem {
 namespace {
@@ -72,10 +71,10 @@ TEST(ObliqueImpact, GrossSlidingMatchesCoulombImpulse) {
 double sticking_start_theory(double vc0, double vn, const WallContact& u) {
   const NormalImpactTheory t(u.c.k_n, u.c.c_n, u.m);
   const double lambda = 3.5 * u.c.c_t / u.m;
-  auto fn = [&](double s) {
-    return u.c.k_n * t.overlap(s, vn) + u.c.c_n * t.overlap_rate(s, vn);
+  auto fn = [&](double s) { return u.c.k_n * t.overlap(s, vn) + u.c.c_n * t.overlap_rate(s, vn); };
+  auto stick_margin = [&](double s) {
+    return u.mu * fn(s) - u.c.c_t * vc0 * std::exp(-lambda * s);
   };
-  auto stick_margin = [&](double s) { return u.mu * fn(s) - u.c.c_t * vc0 * std::exp(-lambda * s); };
   const double tc = t.clamped_duration();
   // Bisection for t*, the last zero of the stick margin before the end of contact.
   double a = 0.5 * tc, b = tc;

@@ -6,9 +6,8 @@
 #include "run.h"
 #include "test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 namespace ratchet::dem {
 namespace {
