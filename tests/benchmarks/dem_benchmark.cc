@@ -185,7 +185,6 @@ Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
   }
   // The default (half-scale) case, settled at this k_n and shaken for `cycles` at 105 rpm:
   // axially periodic for the wall push (no end walls to balance it), closed for the drift.
-  const double t0 = now();
   for (bool periodic : {true, false}) {
     Scene s;
     s.contact.normal_stiffness = k_n;
@@ -211,8 +210,10 @@ Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
     diag.samples_per_cycle = 20;
     RunObserver quiet;
     ShakingRun r(*s.system, run, diag, quiet);
+    const double t0 = now(); // the shaking only: settling is the same for every dt
     r.start();
     r.run();
+    m.wall_seconds += now() - t0;
     const auto& ts = r.state().series;
     if (periodic) {
       m.wall_push_small = ts.window_mean("wall_push_small", 0.05, cycles);
@@ -223,7 +224,6 @@ Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
       m.drift_big = ts.rows.back()[cb] - ts.rows.front()[cb];
     }
   }
-  m.wall_seconds = now() - t0;
   return m;
 }
 
@@ -234,7 +234,7 @@ void accuracy(double cycles) {
               "closed form; overlap: peak small-small overlap at impact speed 1 (d_s units);\n"
               "push: cycle-averaged axial wall force per unit mass [g] per species in the axially "
               "periodic channel; drift: centroid displacement over the run in the closed channel "
-              "[d_s]; wall_s: both shaken runs\n\n");
+              "[d_s]; wall_s: both shaken runs, settling excluded\n\n");
   const Measure ref = accuracy_point(1e6, 100, cycles);
   std::printf("%-6s %-6s %10s %9s %9s %9s %9s %9s %9s %9s %8s %7s\n", "k_n", "dt", "e_err",
               "overlap", "push_s", "push_b", "dpush_s", "dpush_b", "ddrift_s", "ddrift_b", "wall_s",
