@@ -9,15 +9,6 @@
 
 namespace ratchet::io {
 
-namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-} // namespace
-
 void OutputParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "output");
   r.add_text("directory", directory,
@@ -40,24 +31,25 @@ void DemCase::declare(ParameterRegistry& r) {
 
 void DemCase::validate(const dem::ChannelGeometry& geometry) const {
   if (shaking.frequency_rpm <= 0 && run.cycles > 0)
-    throw ParameterError("shaking/frequency = " + num(shaking.frequency_rpm) +
+    throw ParameterError("shaking/frequency = " + format_number(shaking.frequency_rpm) +
                          " must be > 0 to run shaking cycles (allowed (0, 10000] rpm)");
   // Big grains must pass the narrowest cross-section, the junction of two sections.
   double narrowest = 1e300;
   for (int k = 0; k <= 400; ++k)
     narrowest = std::min(narrowest, geometry.width(geometry.length() * k / 400.0 * 0.999999));
   if (species.size_ratio >= narrowest)
-    throw ParameterError("grains/size ratio = " + num(species.size_ratio) +
+    throw ParameterError("grains/size ratio = " + format_number(species.size_ratio) +
                          ": big grains cannot fit through the narrowest channel width " +
-                         num(narrowest) + " (allowed size ratio < channel width)");
+                         format_number(narrowest) + " (allowed size ratio < channel width)");
   // The settled bed (random close packing, solid fraction about 0.6) must lie below the walls.
   const double volume = species.small_count * species.mass(dem::small) +
                         species.big_count * species.mass(dem::big) / species.density_ratio;
   const double bed = volume / (0.6 * geometry.area(0, geometry.length()));
   if (bed >= channel.wall_height)
-    throw ParameterError(
-        "channel/wall height = " + num(channel.wall_height) + " is below the settled bed height " +
-        num(bed) + " (grains volume / (0.6 x base area)); allowed: wall height > " + num(bed));
+    throw ParameterError("channel/wall height = " + format_number(channel.wall_height) +
+                         " is below the settled bed height " + format_number(bed) +
+                         " (grains volume / (0.6 x base area)); allowed: wall height > " +
+                         format_number(bed));
   if (initial.source != "random") {
     if (initial.file.empty())
       throw ParameterError("initial state/file is empty but initial state/source = " +

@@ -10,14 +10,14 @@
 
 namespace ratchet::io {
 
-namespace {
-
 std::string format_number(double v) {
   std::ostringstream s;
   s.precision(12);
   s << v;
   return s.str();
 }
+
+namespace {
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");

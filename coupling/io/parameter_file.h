@@ -19,6 +19,9 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A number as written in parameter files and their error messages (12 significant digits).
+std::string format_number(double v);
+
 class ParameterFile : public ParameterRegistry {
 public:
   void enter(const std::string& subsection) override;

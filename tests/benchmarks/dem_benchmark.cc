@@ -9,6 +9,7 @@
 //   dem_benchmark accuracy [cycles]       baseline: k_n = 1e6, dt = t_c/100
 //
 // The settled 60-degree bed is cached as CSV in the working directory (bench_settled_60.csv).
+#include "../dem/test_support.h"
 #include "channel_geometry.h"
 #include "diagnostics.h"
 #include "initial_state.h"
@@ -31,19 +32,7 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-struct Scene {
-  ChannelParameters channel;
-  SpeciesParameters species;
-  ContactParameters contact;
-  IntegrationParameters integration;
-  ShakingParameters shaking;
-  std::unique_ptr<ChannelGeometry> geometry;
-  std::unique_ptr<DemSystem> system;
-  void build() {
-    geometry = std::make_unique<ChannelGeometry>(channel);
-    system = std::make_unique<DemSystem>(species, contact, *geometry, integration, shaking);
-  }
-};
+using testing::Scene;
 
 Scene paper60(int threads) {
   Scene s;
@@ -163,9 +152,7 @@ Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
     s.contact.normal_stiffness = k_n;
     s.integration.steps_per_collision = spc;
     s.integration.threads = 1;
-    s.channel.sections = 1, s.channel.section_length = 40, s.channel.lower_width = 40;
-    s.channel.taper_angle_deg = 89, s.channel.wall_height = 100;
-    s.build();
+    s.build_box();
     DemSystem& sys = *s.system;
     sys.gravity = 0;
     sys.grains().add(s.species, small, 0, 19.5, 50, 0, 0.5, 0);

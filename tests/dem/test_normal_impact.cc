@@ -20,7 +20,7 @@ ImpactResult impact(Species a, Species b, bool wall, double steps_per_collision,
   testing::Scene s;
   s.integration.threads = 1;
   s.integration.steps_per_collision = steps_per_collision;
-  s.build();
+  s.build_box();
   DemSystem& sys = *s.system;
   sys.gravity = 0;
   GrainStore& g = sys.grains();
@@ -60,7 +60,7 @@ ImpactResult impact(Species a, Species b, bool wall, double steps_per_collision,
 
 NormalImpactTheory theory(Species a, Species b, bool wall) {
   testing::Scene s;
-  s.build();
+  s.build_box();
   const double ma = s.species.mass(a), mb = s.species.mass(b);
   const double me = wall ? ma : effective_mass(ma, mb);
   const ContactCoefficients c = make_coefficients(s.contact, me);

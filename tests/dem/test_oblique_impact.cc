@@ -30,7 +30,7 @@ Rebound oblique_impact(double vx0, double vn, double steps_per_collision) {
   testing::Scene s;
   s.integration.threads = 1;
   s.integration.steps_per_collision = steps_per_collision;
-  s.build();
+  s.build_box();
   DemSystem& sys = *s.system;
   sys.gravity = 0;
   sys.grains().add(s.species, small, 0, 20, 0.5, vx0, 0, -vn);
@@ -126,7 +126,7 @@ TEST(ObliqueImpact, NoSlipMeansNoTangentialForce) {
   // A sphere rolling without slip (v_x = r w_y) feels no tangential force at impact.
   testing::Scene s;
   s.integration.threads = 1;
-  s.build();
+  s.build_box();
   DemSystem& sys = *s.system;
   sys.gravity = 0;
   sys.grains().add(s.species, small, 0, 20, 0.5, 1.0, 0, -1.0);

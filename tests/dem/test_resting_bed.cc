@@ -12,19 +12,12 @@
 namespace ratchet::dem {
 namespace {
 
-struct Bed {
-  ChannelParameters channel;
-  SpeciesParameters species;
-  ContactParameters contact;
-  IntegrationParameters integration;
-  ShakingParameters shaking;
-  std::unique_ptr<ChannelGeometry> geometry;
-  std::unique_ptr<DemSystem> system;
+/// One default (half-scale) section with a randomly inserted, unsettled bed.
+struct Bed : testing::Scene {
   Bed(int n_small, int n_big) {
     channel.sections = 1;
     species.small_count = n_small, species.big_count = n_big;
-    geometry = std::make_unique<ChannelGeometry>(channel);
-    system = std::make_unique<DemSystem>(species, contact, *geometry, integration, shaking);
+    build();
     InitialStateParameters init;
     insert_random(*system, species, init);
     system->prepare();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Small scenes for the DEM tests: a wide, tall single section where grains meet away from walls.
+// Scenes for the DEM tests and benchmarks: the parameter set of a system, its channel and the
+// system itself, built in one call.
 
 #include "channel_geometry.h"
 #include "dem_system.h"
@@ -10,6 +11,7 @@
 namespace ratchet::dem::testing {
 
 struct Scene {
+  ChannelParameters channel;
   SpeciesParameters species;
   ContactParameters contact;
   IntegrationParameters integration;
@@ -17,16 +19,20 @@ struct Scene {
   std::unique_ptr<ChannelGeometry> geometry;
   std::unique_ptr<DemSystem> system;
 
-  /// A box-like channel (taper 89 deg, so walls nearly parallel to y) of the given size.
-  void build(double width = 40, double length = 40, double wall_height = 100) {
-    ChannelParameters c;
-    c.sections = 1;
-    c.section_length = length;
-    c.lower_width = width;
-    c.taper_angle_deg = 89.0;
-    c.wall_height = wall_height;
-    geometry = std::make_unique<ChannelGeometry>(c);
+  /// Build the channel and the system from the parameters as they are now.
+  void build() {
+    geometry = std::make_unique<ChannelGeometry>(channel);
     system = std::make_unique<DemSystem>(species, contact, *geometry, integration, shaking);
+  }
+  /// A wide, tall box-like channel (taper 89 deg: walls nearly parallel to y) where grains
+  /// meet away from the walls.
+  void build_box(double width = 40, double length = 40, double wall_height = 100) {
+    channel.sections = 1;
+    channel.section_length = length;
+    channel.lower_width = width;
+    channel.taper_angle_deg = 89.0;
+    channel.wall_height = wall_height;
+    build();
   }
 };
 
