@@ -150,7 +150,14 @@ int run_dem_job(const DemJobOptions& opt) {
     return 2;
   }
 
-  // From here on input is valid: create the output folder and record the parameters.
+  // From here on input is valid: create the output folder and record the parameters. A forced
+  // rerun first removes what an earlier run wrote, so no stale snapshot is mistaken for new.
+  if (!opt.resume && opt.force) {
+    fs::remove_all(dir / "particles");
+    for (const char* f : {"checkpoint.bin", "summary.json", "time_series.csv", "time_series.h5",
+                          "particles.xdmf", "pressure_profile.csv", "parameters.prm"})
+      fs::remove(dir / f);
+  }
   fs::create_directories(dir / "particles");
   if (!opt.resume) dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
 
