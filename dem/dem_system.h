@@ -20,7 +20,7 @@ namespace ratchet::dem {
 struct IntegrationParameters {
   double steps_per_collision = 50.0; ///< dt = t_c(small-small) / this
   double skin = 0.15;                ///< Verlet skin [d_s]
-  int threads = 0;                   ///< OpenMP threads, 0 = all available
+  int threads = 0;                   ///< OpenMP threads, 0 = one per 3000 grains (max all)
 
   void declare(ParameterRegistry& r);
 };

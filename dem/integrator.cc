@@ -18,6 +18,18 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+/// Threads to use: the requested number, or for 0 one per 3000 grains, at most all cores.
+int choose_threads(int requested, long long grains) {
+  if (requested > 0) return requested;
+#ifdef _OPENMP
+  const long long wanted = std::max(1LL, grains / 3000);
+  return static_cast<int>(std::min<long long>(omp_get_max_threads(), wanted));
+#else
+  (void)grains;
+  return 1;
+#endif
+}
+
 int thread_id() {
 #ifdef _OPENMP
   return omp_get_thread_num();
@@ -34,7 +46,9 @@ void IntegrationParameters::declare(ParameterRegistry& r) {
         "k_n = 1e6); the paper's choice is 50.");
   r.add("skin", skin, "d_s", 0.01, 5.0,
         "Verlet skin: lists are rebuilt once a grain has moved half of it.");
-  r.add("threads", threads, "-", 0, 1024, "OpenMP threads; 0 uses all available cores.");
+  r.add("threads", threads, "-", 0, 1024,
+        "OpenMP threads; 0 chooses one thread per 3000 grains, at most all cores (below that, "
+        "the two barriers per step cost more than a second thread gains).");
 }
 
 DemSystem::DemSystem(const SpeciesParameters& species, const ContactParameters& contact,
@@ -42,16 +56,9 @@ DemSystem::DemSystem(const SpeciesParameters& species, const ContactParameters& 
                      const ShakingParameters& shaking)
     : species_(species), geometry_(geometry), table_(contact, species),
       search_(geometry, integration.skin,
-#ifdef _OPENMP
-              integration.threads > 0 ? integration.threads : omp_get_max_threads()
-#else
-              1
-#endif
-                  ),
-      skin_(integration.skin) {
-#ifdef _OPENMP
-  threads_ = integration.threads > 0 ? integration.threads : omp_get_max_threads();
-#endif
+              choose_threads(integration.threads, species.small_count + species.big_count)),
+      skin_(integration.skin),
+      threads_(choose_threads(integration.threads, species.small_count + species.big_count)) {
   const double m_ss = effective_mass(species.mass(small), species.mass(small));
   // t_c as the paper's reference defines it: pi / sqrt(k_n/m_e - (c_n/2m_e)^2).
   collision_time_ =
