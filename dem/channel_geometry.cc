@@ -233,10 +233,15 @@ bool ChannelGeometry::contains(double x, double y) const {
 
 double ChannelGeometry::wall_distance(double x, double y) const {
   double best = 1e300;
-  for (const auto& s : segments_) {
-    double t = (x - s.ax) * s.tx + (y - s.ay) * s.ty;
-    t = std::clamp(t, 0.0, s.len);
-    best = std::min(best, std::hypot(x - s.ax - t * s.tx, y - s.ay - t * s.ty));
+  // In a periodic channel the walls near one end are also near the other (images).
+  const double images[3] = {0.0, -length_, length_};
+  for (int k = 0; k < (periodic_ ? 3 : 1); ++k) {
+    const double py = wrap(y) - images[k];
+    for (const auto& s : segments_) {
+      double t = (x - s.ax) * s.tx + (py - s.ay) * s.ty;
+      t = std::clamp(t, 0.0, s.len);
+      best = std::min(best, std::hypot(x - s.ax - t * s.tx, py - s.ay - t * s.ty));
+    }
   }
   return best;
 }

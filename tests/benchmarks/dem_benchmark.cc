@@ -176,7 +176,7 @@ Measure accuracy_point(double k_n, double spc, double cycles, int seed = 1) {
     Scene s;
     s.contact.normal_stiffness = k_n;
     s.integration.steps_per_collision = spc;
-    s.integration.threads = 2;
+    s.integration.threads = 1; // 682 grains: one thread beats two (barrier cost)
     s.channel.periodic = periodic;
     s.build();
     InitialStateParameters init;

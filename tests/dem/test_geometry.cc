@@ -73,6 +73,33 @@ TEST(Geometry, PeriodicChannelHasTheStepAtTheSeam) {
   EXPECT_EQ(g.segments().size(), 2u * (5 + 5)); // a step at y = 0 on each side, no end walls
 }
 
+TEST(Geometry, PeriodicWallDistanceSeesTheImageOfTheSeamStep) {
+  // Just below y = L_t near the wide end, the step at the seam (y = 0 = L_t) is 0.2 away.
+  auto p = paper_channel(60);
+  p.periodic = true;
+  const ChannelGeometry g(p);
+  const double x = 0.5 * p.upper_width() - 2.0, y = g.length() - 0.2;
+  EXPECT_NEAR(g.wall_distance(x, y), 0.2, 1e-9);
+  EXPECT_NEAR(g.wall_distance(x, y + g.length()), 0.2, 1e-9);
+}
+
+TEST(Geometry, PeriodicInsertionKeepsGrainsOffTheWalls) {
+  ChannelParameters c;
+  c.periodic = true;
+  const ChannelGeometry geo(c);
+  SpeciesParameters sp;
+  ContactParameters cp;
+  IntegrationParameters ip;
+  ShakingParameters sh;
+  DemSystem sys(sp, cp, geo, ip, sh);
+  insert_random(sys, sp, InitialStateParameters{});
+  const GrainStore& g = sys.grains();
+  for (std::size_t i = 0; i < g.size(); ++i)
+    ASSERT_GE(geo.wall_distance(g.x[i], g.y[i]), g.radius[i]) << "grain " << i;
+  sys.prepare();
+  EXPECT_LT(sys.max_overlap(), 1e-12); // nothing overlaps, across the seam included
+}
+
 TEST(Geometry, PolylineFileReproducesTheGeneratedChannel) {
   const auto p = paper_channel(45);
   const ChannelGeometry generated(p);
