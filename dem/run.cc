@@ -99,7 +99,9 @@ void ShakingRun::start() {
   system_.drive.on = true;
   state_ = RunState{};
   setup_columns();
-  if (diag_.energy) system_.evaluate_forces({true, false}); // elastic energy of the start state
+  // Forces of the start state with what the first row needs (elastic energy, interface).
+  if (diag_.energy || diag_.pressure) system_.evaluate_forces({diag_.energy, diag_.pressure});
+  system_.take_wall_push(); // the first row averages nothing: discard the settling sums
   const auto seg = measure_segregation(system_.grains(), system_.geometry(), {}, 0);
   state_.initial_small_in_last_section = seg.small_in_last_section;
   sample();
