@@ -9,6 +9,7 @@
 //   dem_benchmark accuracy [cycles]       baseline: k_n = 1e6, dt = t_c/100
 //
 // The settled 60-degree bed is cached as CSV in the working directory (bench_settled_60.csv).
+// RATCHET_BENCH_SKIN=<d_s> overrides the Verlet skin of the 60-degree scene (skin studies).
 #include "../dem/test_support.h"
 #include "channel_geometry.h"
 #include "diagnostics.h"
