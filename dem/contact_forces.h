@@ -48,7 +48,6 @@ struct ThreadScratch {
   std::vector<double> cfx, cfy, cfz, ccx, ccy, ccz;
   void resize(std::size_t n);
   void clear_scratch();
-  void reset_counters();
 };
 
 struct ForceFlags {

@@ -29,12 +29,6 @@ void ThreadScratch::clear_scratch() {
   lo = static_cast<std::uint32_t>(fx.size()), hi = 0;
 }
 
-void ThreadScratch::reset_counters() {
-  dissipation = elastic = wall_force_x = base_force_z = max_overlap = 0;
-  pair_contacts = wall_contacts = 0;
-  interface.clear();
-}
-
 namespace {
 
 inline double squared_norm(double dx, double dy, double dz) {

@@ -76,7 +76,6 @@ public:
   /// Window-averaged P_t per bin, and its bin centres.
   std::vector<double> mean_pressure_bins() const;
   std::vector<double> pressure_bin_centres() const;
-  const DiagnosticsParameters& diagnostics() const { return diag_; }
   double run_wall_seconds() const; ///< including earlier parts of a resumed run
 
 private:

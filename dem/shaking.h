@@ -25,7 +25,6 @@ struct ShakingParameters {
 struct Drive {
   double amplitude = 0, omega = 0;
   bool on = true;
-  double position(double t) const { return on ? amplitude * std::sin(omega * t) : 0.0; }
   double velocity(double t) const { return on ? amplitude * omega * std::cos(omega * t) : 0.0; }
   /// Inertial acceleration along x in the channel frame, -x''(t).
   double frame_acceleration(double t) const {

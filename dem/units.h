@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The one place where user-facing units (rpm, degrees, millimetres) become the nondimensional
+// The one place where user-facing units (rpm, degrees) become the nondimensional
 // units used inside: small-grain diameter d_s, grain density rho_s, gravity g.
 
 #include <cmath>
