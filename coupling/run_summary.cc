@@ -112,6 +112,7 @@ void write_run_summary(const std::string& output_dir, const io::DemCase& c,
                              .set("wall_forces", times.wall_forces)
                              .set("integration", times.integration)
                              .set("output", f.output_seconds));
+  j.set("neighbour_list_builds", system.neighbours().builds);
   dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
 
   // End-of-run table.

@@ -15,16 +15,6 @@ namespace ratchet::dem {
 BroadSearch::BroadSearch(const ChannelGeometry& geometry, double skin, int threads)
     : geometry_(geometry), skin_(skin), threads_(std::max(1, threads)) {}
 
-double max_displacement_squared(const GrainStore& g, const NeighbourList& nl) {
-  double m = 0;
-  const std::size_t n = g.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = g.x[i] - nl.x0[i], dy = g.y[i] - nl.y0[i], dz = g.z[i] - nl.z0[i];
-    m = std::max(m, dx * dx + dy * dy + dz * dz);
-  }
-  return m;
-}
-
 void BroadSearch::build(GrainStore& g, NeighbourList& nl) {
 #ifdef _OPENMP
   if (omp_in_parallel()) return build_team(g, nl);
@@ -215,7 +205,6 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
   }
   nl.split[threads_] = static_cast<std::uint32_t>(n);
 
-  nl.skin = skin_;
   nl.x0 = g.x, nl.y0 = g.y, nl.z0 = g.z;
   ++nl.builds;
 }

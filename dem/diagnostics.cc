@@ -57,9 +57,9 @@ SegregationState measure_segregation(const GrainStore& g, const ChannelGeometry&
       s.scaled_shift.push_back(nan);
       continue;
     }
-    const std::size_t k =
-        std::min(small_y.size() - 1,
-                 static_cast<std::size_t>(std::ceil(p / 100.0 * small_y.size())) - (p > 0 ? 1 : 0));
+    // psi >= 0.01 % (its allowed range), so ceil(...) >= 1 and k is a valid index.
+    const std::size_t k = std::min(
+        small_y.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * small_y.size())) - 1);
     std::nth_element(small_y.begin(), small_y.begin() + k, small_y.end(), std::greater<double>());
     s.scaled_shift.push_back((L - small_y[k]) / Ls);
   }

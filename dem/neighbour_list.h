@@ -15,7 +15,6 @@ namespace ratchet::dem {
 constexpr std::int32_t kBaseWall = -1; ///< wall candidate index of the base plane z = 0
 
 struct NeighbourList {
-  double skin = 0.3;
   // Pair candidates of grain i are pair_j[pair_start[i] .. pair_start[i+1]), all with j > i.
   std::vector<std::uint32_t> pair_start, pair_j;
   std::vector<double> pair_shift; ///< periodic only: image shift added to y_j
@@ -26,7 +25,7 @@ struct NeighbourList {
   std::vector<double> x0, y0, z0; ///< positions at the last build
   /// Thread partition of grains, balanced on pair count: thread t owns [split[t], split[t+1]).
   std::vector<std::uint32_t> split;
-  std::size_t builds = 0;
+  std::size_t builds = 0; ///< list builds so far (reported in summary.json)
 };
 
 /// Cell-list broad search. Sorts the grains by cell (for memory locality), wraps periodic
@@ -54,8 +53,5 @@ private:
   std::vector<std::vector<std::uint32_t>> tj_;
   std::vector<std::vector<double>> tshift_;
 };
-
-/// Largest squared displacement since the last build.
-double max_displacement_squared(const GrainStore& g, const NeighbourList& nl);
 
 } // namespace ratchet::dem
