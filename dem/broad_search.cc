@@ -165,12 +165,16 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
     if (periodic) nl.pair_shift.insert(nl.pair_shift.end(), tshift_[t].begin(), tshift_[t].end());
     tj_[t].clear(), tshift_[t].clear();
   }
+  nl.pair_i.resize(nl.pair_start[n]);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(nl.pair_i.begin() + nl.pair_start[i], nl.pair_i.begin() + nl.pair_start[i + 1],
+              static_cast<std::uint32_t>(i));
 
   // Wall candidates: the base when close to it, sidewall segments within reach.
   const auto& segs = geometry_.segments();
   const double H = geometry_.wall_height();
   nl.wall_start.assign(n + 1, 0);
-  nl.wall_index.clear(), nl.wall_shift.clear();
+  nl.wall_index.clear(), nl.wall_shift.clear(), nl.wall_grains.clear();
   const double shifts[3] = {0.0, -L, L};
   for (std::size_t i = 0; i < n; ++i) {
     const double reach = g.radius[i] + skin;
@@ -192,6 +196,8 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
       }
     }
     nl.wall_start[i + 1] = static_cast<std::uint32_t>(nl.wall_index.size());
+    if (nl.wall_start[i + 1] > nl.wall_start[i])
+      nl.wall_grains.push_back(static_cast<std::uint32_t>(i));
   }
 
   // Balance threads on work: pairs plus a constant per grain for integration.

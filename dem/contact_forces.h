@@ -42,10 +42,11 @@ struct ThreadScratch {
   double wall_push[2] = {0, 0}; ///< axial (y) force of side and end walls per species, summed
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
-  // Per-contact buffers of the batched pair kernel: pair and list index, force, n x force.
-  std::vector<std::uint32_t> contact_i, contact_k;
+  // Per-contact buffers of the batched pair kernel: the pair, its separation x_i - x_j, the
+  // force on i and n x force.
+  std::vector<std::uint32_t> contact_i, contact_j;
   std::vector<std::int32_t> contact_type;
-  std::vector<double> cfx, cfy, cfz, ccx, ccy, ccz;
+  std::vector<double> cdx, cdy, cdz, cfx, cfy, cfz, ccx, ccy, ccz;
   void resize(std::size_t n);
   void clear_scratch();
 };

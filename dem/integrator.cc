@@ -30,6 +30,51 @@ int choose_threads(int requested, long long grains) {
 #endif
 }
 
+/// Velocity-Verlet kicks and drift of grains [b, e): `Kicks` half kicks v += h F/m (two fuse
+/// the closing half kick of one step with the opening one of the next: the same arithmetic as
+/// two passes, one sweep through memory), then, if `Drift`, x += dt v. Returns the largest
+/// squared displacement since the last list build (0 without drift).
+template <int Kicks, bool Drift>
+double kick_drift(GrainStore& g, const NeighbourList& nl, std::uint32_t b, std::uint32_t e,
+                  double h, double dt) {
+  double* __restrict x = g.x.data();
+  double* __restrict y = g.y.data();
+  double* __restrict z = g.z.data();
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict vz = g.vz.data();
+  double* __restrict wx = g.wx.data();
+  double* __restrict wy = g.wy.data();
+  double* __restrict wz = g.wz.data();
+  const double* __restrict fx = g.fx.data();
+  const double* __restrict fy = g.fy.data();
+  const double* __restrict fz = g.fz.data();
+  const double* __restrict tx = g.tx.data();
+  const double* __restrict ty = g.ty.data();
+  const double* __restrict tz = g.tz.data();
+  const double* __restrict inv_m = g.inv_mass.data();
+  const double* __restrict inv_i = g.inv_inertia.data();
+  const double* __restrict x0 = nl.x0.data();
+  const double* __restrict y0 = nl.y0.data();
+  const double* __restrict z0 = nl.z0.data();
+  double max_d2 = 0;
+  // size_t index: with a 32-bit one GCC has to allow wrap-around and emits gathers.
+#pragma omp simd reduction(max : max_d2)
+  for (std::size_t i = b; i < e; ++i) {
+    const double im = inv_m[i], ii = inv_i[i];
+    for (int k = 0; k < Kicks; ++k) {
+      vx[i] += h * fx[i] * im, vy[i] += h * fy[i] * im, vz[i] += h * fz[i] * im;
+      wx[i] += h * tx[i] * ii, wy[i] += h * ty[i] * ii, wz[i] += h * tz[i] * ii;
+    }
+    if constexpr (Drift) {
+      x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+    }
+  }
+  return max_d2;
+}
+
 int thread_id() {
 #ifdef _OPENMP
   return omp_get_thread_num();
@@ -132,21 +177,9 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
   {
     const int t = thread_id();
     GrainStore& g = grains_;
-    // Half kick and drift of grain i; returns its squared displacement since the last build.
-    auto kick_drift = [&](std::uint32_t i) {
-      const double im = g.inv_mass[i], ii = g.inv_inertia[i];
-      g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
-      g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
-      g.x[i] += dt * g.vx[i], g.y[i] += dt * g.vy[i], g.z[i] += dt * g.vz[i];
-      const double dx = g.x[i] - nl_.x0[i], dy = g.y[i] - nl_.y0[i], dz = g.z[i] - nl_.z0[i];
-      return dx * dx + dy * dy + dz * dz;
-    };
     {
       const auto t0 = Clock::now();
-      double max_d2 = 0;
-      for (std::uint32_t i = nl_.split[t]; i < nl_.split[t + 1]; ++i)
-        max_d2 = std::max(max_d2, kick_drift(i));
-      displacement[t] = max_d2;
+      displacement[t] = kick_drift<1, true>(g, nl_, nl_.split[t], nl_.split[t + 1], h, dt);
       if (t == 0) times_.integration += seconds_since(t0);
     }
     for (std::uint64_t k = 0; k < n; ++k) {
@@ -161,18 +194,19 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
 #pragma omp barrier
       const auto t1 = Clock::now();
       reduce_phase(t);
-      // Second half kick of this step, fused with the first half kick and drift of the next
-      // (the same arithmetic as two passes, one sweep through memory).
+      // Closing half kick of this step and, unless it is the last, the opening half kick and
+      // drift of the next.
       const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
       const bool last = k + 1 == n;
       double body = 0;
-      max_d2 = 0;
-      for (std::uint32_t i = b; i < e; ++i) {
-        const double im = g.inv_mass[i], ii = g.inv_inertia[i];
-        g.vx[i] += h * g.fx[i] * im, g.vy[i] += h * g.fy[i] * im, g.vz[i] += h * g.fz[i] * im;
-        g.wx[i] += h * g.tx[i] * ii, g.wy[i] += h * g.ty[i] * ii, g.wz[i] += h * g.tz[i] * ii;
-        if (f.energy) body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
-        if (!last) max_d2 = std::max(max_d2, kick_drift(i));
+      if (f.energy || last) {
+        kick_drift<1, false>(g, nl_, b, e, h, dt);
+        if (f.energy)
+          for (std::uint32_t i = b; i < e; ++i)
+            body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
+        max_d2 = last ? 0 : kick_drift<1, true>(g, nl_, b, e, h, dt);
+      } else {
+        max_d2 = kick_drift<2, true>(g, nl_, b, e, h, dt);
       }
       displacement[t] = max_d2;
       if (f.energy) {
@@ -205,10 +239,23 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
   s.pair_contacts = s.wall_contacts = 0;
   s.interface.clear();
   const auto t0 = Clock::now();
-  for (std::uint32_t i = b; i < e; ++i) {
-    const double m = g.mass[i];
-    g.fx[i] = m * frame_acc, g.fy[i] = m * axial_force_[g.species[i]], g.fz[i] = -m * gravity;
-    g.tx[i] = g.ty[i] = g.tz[i] = 0;
+  {
+    // Body forces: inertial (channel frame), the extra axial force per species, gravity.
+    double* __restrict fx = g.fx.data();
+    double* __restrict fy = g.fy.data();
+    double* __restrict fz = g.fz.data();
+    double* __restrict tx = g.tx.data();
+    double* __restrict ty = g.ty.data();
+    double* __restrict tz = g.tz.data();
+    const double* __restrict mass = g.mass.data();
+    const Species* __restrict sp = g.species.data();
+    const double a_small = axial_force_[small], a_big = axial_force_[big], grav = gravity;
+#pragma omp simd
+    for (std::size_t i = b; i < e; ++i) {
+      const double m = mass[i];
+      fx[i] = m * frame_acc, fy[i] = m * (sp[i] == big ? a_big : a_small), fz[i] = -m * grav;
+      tx[i] = ty[i] = tz[i] = 0;
+    }
   }
   compute_pair_forces(g, nl_, table_, geometry_.periodic(), flags, b, e, s);
   const auto t1 = Clock::now();
@@ -227,7 +274,7 @@ void DemSystem::reduce_phase(int t) {
     if (u == t) continue;
     const ThreadScratch& o = scratch_[u];
     const std::uint32_t lo = std::max(o.lo, b), hi = std::min(o.hi, e);
-    for (std::uint32_t i = lo; i < hi; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
       g.fx[i] += o.fx[i], g.fy[i] += o.fy[i], g.fz[i] += o.fz[i];
       g.tx[i] += o.tx[i], g.ty[i] += o.ty[i], g.tz[i] += o.tz[i];
     }

@@ -35,46 +35,48 @@ inline double squared_norm(double dx, double dy, double dz) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-/// Pair forces in three passes, so that the arithmetic vectorises: (1) fine search over the
-/// candidates, collecting the contacts; (2) the contact law for all contacts in SIMD lanes,
-/// into per-contact buffers; (3) scalar accumulation onto the grains (and, on sampling steps,
-/// the big-on-small interface contacts).
+/// Pair forces of grains [begin, block_end) in three passes, so that the arithmetic vectorises:
+/// (1) fine search over the candidates, collecting the contacts; (2) the contact law for all
+/// contacts in SIMD lanes, into per-contact buffers; (3) scalar accumulation onto the grains
+/// (and, on sampling steps, the big-on-small interface contacts). Grains at or past `end`
+/// belong to other threads: their forces go to the scratch buffer.
 template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                 std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
+void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                std::uint32_t begin, std::uint32_t block_end, std::uint32_t end, ThreadScratch& s) {
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
   const double* __restrict rad = g.radius.data();
+  const Species* __restrict sp = g.species.data();
   const std::uint32_t* __restrict start = nl.pair_start.data();
   const std::uint32_t* __restrict pj = nl.pair_j.data();
   const double* __restrict shift = kPeriodic ? nl.pair_shift.data() : nullptr;
 
-  // (1) Fine search.
-  const Species* __restrict sp = g.species.data();
-  auto& ci = s.contact_i;
-  auto& ck = s.contact_k;
-  auto& ctype = s.contact_type;
-  // Branch-free compaction: always write, advance only on contact (about half of the
-  // candidates touch, so a branch here would be mispredicted half of the time).
-  const std::size_t candidates = start[end] - start[begin];
-  if (ci.size() < candidates + 1)
-    ci.resize(candidates + 1), ck.resize(candidates + 1), ctype.resize(candidates + 1);
-  std::uint32_t* __restrict cio = ci.data();
-  std::uint32_t* __restrict cko = ck.data();
-  std::int32_t* __restrict cto = ctype.data();
+  // (1) Fine search, keeping the partner and the separation of each contact. Branch-free
+  // compaction: always write, advance only on contact (about half of the candidates touch, so
+  // a branch here would be mispredicted half of the time).
+  const std::size_t candidates = start[block_end] - start[begin];
+  if (s.contact_i.size() < candidates + 1) {
+    for (auto* v : {&s.contact_i, &s.contact_j}) v->resize(candidates + 1);
+    s.contact_type.resize(candidates + 1);
+    for (auto* v : {&s.cdx, &s.cdy, &s.cdz}) v->resize(candidates + 1);
+  }
+  std::uint32_t* __restrict cio = s.contact_i.data();
+  std::uint32_t* __restrict cjo = s.contact_j.data();
+  std::int32_t* __restrict cto = s.contact_type.data();
+  double* __restrict cdx = s.cdx.data();
+  double* __restrict cdy = s.cdy.data();
+  double* __restrict cdz = s.cdz.data();
+  const std::uint32_t* __restrict pi = nl.pair_i.data();
   std::size_t nc = 0;
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-    const int si = sp[i];
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = pj[k];
-      const double dx = xi - x[j], dz = zi - z[j];
-      const double dy = kPeriodic ? yi - y[j] - shift[k] : yi - y[j];
-      const double rs = ri + rad[j];
-      cio[nc] = i, cko[nc] = k, cto[nc] = si + sp[j];
-      nc += dx * dx + dy * dy + dz * dz < rs * rs;
-    }
+  for (std::size_t k = start[begin]; k < start[block_end]; ++k) {
+    const std::uint32_t i = pi[k], j = pj[k];
+    const double dx = x[i] - x[j], dz = z[i] - z[j];
+    const double dy = kPeriodic ? y[i] - y[j] - shift[k] : y[i] - y[j];
+    const double rs = rad[i] + rad[j];
+    cio[nc] = i, cjo[nc] = j, cto[nc] = sp[i] + sp[j];
+    cdx[nc] = dx, cdy[nc] = dy, cdz[nc] = dz;
+    nc += dx * dx + dy * dy + dz * dz < rs * rs;
   }
   for (auto* v : {&s.cfx, &s.cfy, &s.cfz, &s.ccx, &s.ccy, &s.ccz}) v->resize(nc);
 
@@ -85,9 +87,6 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   const double* __restrict wx = g.wx.data();
   const double* __restrict wy = g.wy.data();
   const double* __restrict wz = g.wz.data();
-  const std::uint32_t* __restrict cip = ci.data();
-  const std::int32_t* __restrict ctp = ctype.data(); // gathers of bytes do not vectorise
-  const std::uint32_t* __restrict ckp = ck.data();
   double* __restrict ofx = s.cfx.data();
   double* __restrict ofy = s.cfy.data();
   double* __restrict ofz = s.cfz.data();
@@ -102,13 +101,12 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
 #pragma omp simd reduction(+ : dissipation, elastic) reduction(max : max_overlap)
   for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t i = cip[c], k = ckp[c], j = pj[k];
-    const double dx = x[i] - x[j], dz = z[i] - z[j];
-    const double dy = kPeriodic ? y[i] - y[j] - shift[k] : y[i] - y[j];
+    const std::uint32_t i = cio[c], j = cjo[c];
+    const double dx = cdx[c], dy = cdy[c], dz = cdz[c];
     const double ri = rad[i], rj = rad[j];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / d;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = ri + rj - d;
-    const int type = ctp[c];
+    const int type = cto[c];
     const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
                  az = ri * wz[i] + rj * wz[j];
     const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
@@ -132,7 +130,7 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   double* __restrict tza = g.tz.data();
   std::uint32_t lo = s.lo, hi = s.hi;
   for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t i = cip[c], j = pj[ckp[c]];
+    const std::uint32_t i = cio[c], j = cjo[c];
     const double ri = rad[i], rj = rad[j];
     fxa[i] += ofx[c], fya[i] += ofy[c], fza[i] += ofz[c];
     txa[i] -= ri * ocx[c], tya[i] -= ri * ocy[c], tza[i] -= ri * ocz[c];
@@ -146,10 +144,9 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
     }
     if constexpr (kPressure) {
       const Species si = sp[i], sj = sp[j];
-      const double dz = z[i] - z[j];
+      const double dy = cdy[c], dz = cdz[c];
       if (si != sj && (si == big ? dz > 0 : dz < 0)) { // big grain above small grain
-        const double dy = kPeriodic ? y[i] - y[j] - shift[ckp[c]] : y[i] - y[j];
-        const double d = std::sqrt(squared_norm(x[i] - x[j], dy, dz));
+        const double d = std::sqrt(squared_norm(cdx[c], dy, dz));
         // Contact point r_i along -n from grain i; downward force on the small grain positive.
         const double py = y[i] - ri * dy / d, pz = z[i] - ri * dz / d;
         const double down = si == big ? ofz[c] : -ofz[c]; // ofz: force on grain i
@@ -162,6 +159,15 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   s.elastic += elastic;
   s.max_overlap = max_overlap;
   s.pair_contacts += nc;
+}
+
+/// Grains in blocks, so that the per-contact buffers of the three passes stay in cache.
+template <bool kPeriodic, bool kEnergy, bool kPressure>
+void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                 std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
+  constexpr std::uint32_t kBlock = 256;
+  for (std::uint32_t b = begin; b < end; b += kBlock)
+    pair_block<kPeriodic, kEnergy, kPressure>(g, nl, table, b, std::min(end, b + kBlock), end, s);
 }
 
 template <bool kPeriodic>

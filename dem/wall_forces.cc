@@ -49,9 +49,13 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   const auto& segs = geometry.segments();
   const double H = geometry.wall_height();
   WallTouch touch[kMaxTouches];
-  for (std::uint32_t i = begin; i < end; ++i) {
+  // Only the grains with wall candidates (a fraction of the bed: the bottom layer and the
+  // grains along the sidewalls).
+  const auto first = std::lower_bound(nl.wall_grains.begin(), nl.wall_grains.end(), begin);
+  const auto last = std::lower_bound(first, nl.wall_grains.end(), end);
+  for (auto it = first; it != last; ++it) {
+    const std::uint32_t i = *it;
     const std::uint32_t c0 = nl.wall_start[i], c1 = nl.wall_start[i + 1];
-    if (c0 == c1) continue;
     const double x = g.x[i], y = g.y[i], z = g.z[i], r = g.radius[i];
     const ContactCoefficients& coeff = table.wall[g.species[i]];
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;

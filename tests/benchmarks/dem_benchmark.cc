@@ -5,6 +5,7 @@
 // machine is shared and absolute times drift.
 //
 //   dem_benchmark throughput [steps]      baseline: 1 thread, ratio 2 threads / 1 thread
+//   dem_benchmark forces [repeats]        force kernels alone on a frozen state (A/B builds)
 //   dem_benchmark scaling [steps]         baseline: 1x grains, ratio of cost per particle-step
 //   dem_benchmark accuracy [cycles]       baseline: k_n = 1e6, dt = t_c/100
 //
@@ -16,6 +17,7 @@
 #include "initial_state.h"
 #include "run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,18 +95,61 @@ void throughput(std::uint64_t steps) {
     settled_paper60(s);
     const double n = static_cast<double>(s.system->grains().size());
     shake(*s.system, 2000); // warm up caches and lists
-    const double w = shake(*s.system, steps);
-    pss[threads] = n * steps / w;
+    // Ten segments, median rate: a neighbour's burst on this shared machine hits one segment.
+    // The best segment is printed too, for comparing builds (least disturbed by neighbours).
+    const StageTimes before = s.system->stage_times();
+    std::vector<double> segment;
+    double w = 0;
+    const std::uint64_t per_segment = std::max<std::uint64_t>(1, steps / 10);
+    for (int k = 0; k < 10; ++k) {
+      segment.push_back(shake(*s.system, per_segment));
+      w += segment.back();
+    }
+    std::sort(segment.begin(), segment.end());
+    pss[threads] = n * per_segment / (0.5 * (segment[4] + segment[5]));
+    const double best = n * per_segment / segment[0];
+    const StageTimes& after = s.system->stage_times();
+    const double ns = 1e9 / (n * per_segment * 10);
+    const auto& nl = s.system->neighbours();
+    std::printf("  per grain: %.2f pair candidates, %.2f wall candidates, %.2f contacts; %zu list "
+                "builds\n",
+                nl.pair_start.back() / n, nl.wall_start.back() / n, s.system->contacts() / n,
+                nl.builds);
+    std::printf("  ns per particle-step (thread 0): pairs %.1f, walls %.1f, integration %.1f, "
+                "lists %.1f, total %.1f\n",
+                ns * (after.pair_forces - before.pair_forces),
+                ns * (after.wall_forces - before.wall_forces),
+                ns * (after.integration - before.integration),
+                ns * (after.broad_search - before.broad_search), ns * w);
     const double per_cycle = s.shaking.period() / s.system->dt() * n / pss[threads];
-    std::printf("threads %d: %.0f grains x %llu steps in %.2f s: %.3g particle-steps/s, %.1f s "
-                "per cycle (%.0f steps/cycle)\n",
-                threads, n, static_cast<unsigned long long>(steps), w, pss[threads], per_cycle,
-                s.shaking.period() / s.system->dt());
+    std::printf("threads %d: %.0f grains x %llu steps in %.2f s: %.3g particle-steps/s (median of "
+                "10 segments; best %.3g), %.1f s per cycle (%.0f steps/cycle)\n",
+                threads, n, static_cast<unsigned long long>(10 * per_segment), w, pss[threads],
+                best, per_cycle, s.shaking.period() / s.system->dt());
   }
   std::printf("baseline 1 thread %.3g; ratio 2 threads / 1 thread = %.2f\n", pss[1],
               pss[2] / pss[1]);
   std::printf("targets (issue 2): >= 2.8e7 at 1 thread, >= 5e7 at 2 threads; quoted LIGGGHTS 3.8 "
               "on this kind of machine: 1.35-1.44e7 (1 rank), 2.2-2.8e7 (2 ranks)\n");
+}
+
+/// Force evaluation alone on a frozen state (the bed after 2000 steps of shaking), repeated:
+/// the least noisy way to compare two builds of the kernels on this shared machine.
+void forces(int repeats) {
+  std::printf("\n== forces: pair + wall kernels on the frozen 60-degree scene, 1 thread\n");
+  Scene s = paper60(1);
+  settled_paper60(s);
+  shake(*s.system, 2000);
+  const double n = static_cast<double>(s.system->grains().size());
+  std::vector<double> t;
+  for (int k = 0; k < repeats; ++k) {
+    const double t0 = now();
+    s.system->evaluate_forces({});
+    t.push_back(now() - t0);
+  }
+  std::sort(t.begin(), t.end());
+  std::printf("ns per grain and evaluation: best %.1f, median %.1f (%d repeats)\n", 1e9 * t[0] / n,
+              1e9 * t[t.size() / 2] / n, repeats);
 }
 
 void scaling(std::uint64_t steps) {
@@ -255,12 +300,14 @@ int main(int argc, char** argv) {
   const double arg = argc > 2 ? std::atof(argv[2]) : 0;
   if (what == "throughput")
     throughput(arg > 0 ? static_cast<std::uint64_t>(arg) : 20000);
+  else if (what == "forces")
+    forces(arg > 0 ? static_cast<int>(arg) : 2000);
   else if (what == "scaling")
     scaling(arg > 0 ? static_cast<std::uint64_t>(arg) : 8000);
   else if (what == "accuracy")
     accuracy(arg > 0 ? arg : 2.0);
   else {
-    std::fprintf(stderr, "usage: dem_benchmark throughput|scaling|accuracy [n]\n");
+    std::fprintf(stderr, "usage: dem_benchmark throughput|forces|scaling|accuracy [n]\n");
     return 2;
   }
   return 0;
