@@ -165,6 +165,7 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
     if (periodic) nl.pair_shift.insert(nl.pair_shift.end(), tshift_[t].begin(), tshift_[t].end());
     tj_[t].clear(), tshift_[t].clear();
   }
+  nl.species.assign(g.species.begin(), g.species.end());
   nl.pair_i.resize(nl.pair_start[n]);
   for (std::size_t i = 0; i < n; ++i)
     std::fill(nl.pair_i.begin() + nl.pair_start[i], nl.pair_i.begin() + nl.pair_start[i + 1],

@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
+
 namespace ratchet::dem {
 
 ContactTable::ContactTable(const ContactParameters& p, const SpeciesParameters& sp) {
@@ -35,41 +39,62 @@ inline double squared_norm(double dx, double dy, double dz) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-/// Pair forces of grains [begin, block_end) in three passes, so that the arithmetic vectorises:
-/// (1) fine search over the candidates, collecting the contacts; (2) the contact law for all
-/// contacts in SIMD lanes, into per-contact buffers; (3) scalar accumulation onto the grains
-/// (and, on sampling steps, the big-on-small interface contacts). Grains at or past `end`
-/// belong to other threads: their forces go to the scratch buffer.
-template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                std::uint32_t begin, std::uint32_t block_end, std::uint32_t end, ThreadScratch& s) {
+/// Fine search over the candidates [k0, k1) of the flat list: writes the contacts (pair, type,
+/// separation x_i - x_j) to the scratch buffers and returns their number.
+template <bool kPeriodic>
+std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::size_t k0,
+                          std::size_t k1, ThreadScratch& s) {
   const double* __restrict x = g.x.data();
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
   const double* __restrict rad = g.radius.data();
-  const Species* __restrict sp = g.species.data();
-  const std::uint32_t* __restrict start = nl.pair_start.data();
+  const std::int32_t* __restrict sp = nl.species.data();
+  const std::uint32_t* __restrict pi = nl.pair_i.data();
   const std::uint32_t* __restrict pj = nl.pair_j.data();
   const double* __restrict shift = kPeriodic ? nl.pair_shift.data() : nullptr;
-
-  // (1) Fine search, keeping the partner and the separation of each contact. Branch-free
-  // compaction: always write, advance only on contact (about half of the candidates touch, so
-  // a branch here would be mispredicted half of the time).
-  const std::size_t candidates = start[block_end] - start[begin];
-  if (s.contact_i.size() < candidates + 1) {
-    for (auto* v : {&s.contact_i, &s.contact_j}) v->resize(candidates + 1);
-    s.contact_type.resize(candidates + 1);
-    for (auto* v : {&s.cdx, &s.cdy, &s.cdz}) v->resize(candidates + 1);
-  }
   std::uint32_t* __restrict cio = s.contact_i.data();
   std::uint32_t* __restrict cjo = s.contact_j.data();
   std::int32_t* __restrict cto = s.contact_type.data();
   double* __restrict cdx = s.cdx.data();
   double* __restrict cdy = s.cdy.data();
   double* __restrict cdz = s.cdz.data();
-  const std::uint32_t* __restrict pi = nl.pair_i.data();
-  std::size_t nc = 0;
-  for (std::size_t k = start[begin]; k < start[block_end]; ++k) {
+  std::size_t nc = 0, k = k0;
+#ifdef __AVX512F__
+  // Eight candidates at a time; the contacts among them are packed with compress stores.
+  for (; k < k1; k += 8) {
+    const __mmask8 live = k1 - k >= 8 ? 0xFF : static_cast<__mmask8>((1u << (k1 - k)) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(live, pi + k);
+    const __m256i vj = _mm256_maskz_loadu_epi32(live, pj + k);
+    auto gather = [&](const double* base, __m256i idx) {
+      return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, idx, base, 8);
+    };
+    const __m512d dx = _mm512_sub_pd(gather(x, vi), gather(x, vj));
+    __m512d dy = _mm512_sub_pd(gather(y, vi), gather(y, vj));
+    if constexpr (kPeriodic) dy = _mm512_sub_pd(dy, _mm512_maskz_loadu_pd(live, shift + k));
+    const __m512d dz = _mm512_sub_pd(gather(z, vi), gather(z, vj));
+    const __m512d rs = _mm512_add_pd(gather(rad, vi), gather(rad, vj));
+    const __m512d d2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
+    const __m256i type =
+        _mm256_add_epi32(_mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, vi, sp, 4),
+                         _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, vj, sp, 4));
+    // Compress in registers, then a full store (the buffers have room for eight more):
+    // compress straight to memory is microcoded and slow on AMD Zen 4.
+    auto store_i32 = [&](std::uint32_t* out, __m256i v) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + nc),
+                          _mm256_maskz_compress_epi32(touch, v));
+    };
+    store_i32(cio, vi), store_i32(cjo, vj);
+    store_i32(reinterpret_cast<std::uint32_t*>(cto), type);
+    _mm512_storeu_pd(cdx + nc, _mm512_maskz_compress_pd(touch, dx));
+    _mm512_storeu_pd(cdy + nc, _mm512_maskz_compress_pd(touch, dy));
+    _mm512_storeu_pd(cdz + nc, _mm512_maskz_compress_pd(touch, dz));
+    nc += static_cast<std::size_t>(__builtin_popcount(touch));
+  }
+#else
+  // Branch-free compaction: always write, advance only on contact (a branch here would be
+  // mispredicted often: a large fraction of the candidates touch).
+  for (; k < k1; ++k) {
     const std::uint32_t i = pi[k], j = pj[k];
     const double dx = x[i] - x[j], dz = z[i] - z[j];
     const double dy = kPeriodic ? y[i] - y[j] - shift[k] : y[i] - y[j];
@@ -78,6 +103,38 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
     cdx[nc] = dx, cdy[nc] = dy, cdz[nc] = dz;
     nc += dx * dx + dy * dy + dz * dz < rs * rs;
   }
+#endif
+  return nc;
+}
+
+/// Pair forces of grains [begin, block_end) in three passes, so that the arithmetic vectorises:
+/// (1) fine search over the candidates, collecting the contacts; (2) the contact law for all
+/// contacts in SIMD lanes, into per-contact buffers; (3) scalar accumulation onto the grains
+/// (and, on sampling steps, the big-on-small interface contacts). Grains at or past `end`
+/// belong to other threads: their forces go to the scratch buffer.
+template <bool kPeriodic, bool kEnergy, bool kPressure>
+void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
+                std::uint32_t begin, std::uint32_t block_end, std::uint32_t end, ThreadScratch& s) {
+  const double* __restrict y = g.y.data();
+  const double* __restrict z = g.z.data();
+  const double* __restrict rad = g.radius.data();
+  const Species* __restrict sp = g.species.data();
+  const std::uint32_t* __restrict start = nl.pair_start.data();
+
+  // (1) Fine search.
+  const std::size_t candidates = start[block_end] - start[begin];
+  if (s.contact_i.size() < candidates + 8) { // + 8: room for a full SIMD store at the end
+    for (auto* v : {&s.contact_i, &s.contact_j}) v->resize(candidates + 8);
+    s.contact_type.resize(candidates + 8);
+    for (auto* v : {&s.cdx, &s.cdy, &s.cdz}) v->resize(candidates + 8);
+  }
+  const std::size_t nc = find_contacts<kPeriodic>(g, nl, start[begin], start[block_end], s);
+  const std::uint32_t* __restrict cio = s.contact_i.data();
+  const std::uint32_t* __restrict cjo = s.contact_j.data();
+  const std::int32_t* __restrict cto = s.contact_type.data();
+  const double* __restrict cdx = s.cdx.data();
+  const double* __restrict cdy = s.cdy.data();
+  const double* __restrict cdz = s.cdz.data();
   for (auto* v : {&s.cfx, &s.cfy, &s.cfz, &s.ccx, &s.ccy, &s.ccz}) v->resize(nc);
 
   // (2) Contact law, vectorised over contacts.
