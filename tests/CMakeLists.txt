@@ -37,3 +37,7 @@ set_tests_properties(cli/unknown_option PROPERTIES WILL_FAIL TRUE)
 # Benchmarks: built, never run by ctest (see docs/benchmarks.md).
 add_executable(dem_benchmark benchmarks/dem_benchmark.cc)
 target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
+
+add_executable(continuum_tests continuum/test_steady_states.cc)
+target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
+gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "time_integration.h"
+
+#include <algorithm>
+#include <arkode/arkode_arkstep.h>
+#include <cmath>
+#include <deal.II/lac/precondition.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/sundials/arkode.h>
+#include <stdexcept>
+
+namespace ratchet::continuum {
+
+void TimeParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "time");
+  r.add("end time", end_time, "sqrt(d_s/g)", 0, 1e12, "Integrate to this time at most.");
+  r.add("output interval", output_interval, "sqrt(d_s/g)", 1e-9, 1e12,
+        "Invariants are checked and fields written every this.");
+  r.add("relative tolerance", relative_tolerance, "-", 1e-14, 1e-1, "ARKode relative error.");
+  r.add("absolute tolerance", absolute_tolerance, "d_s", 1e-16, 1e-1, "ARKode absolute error.");
+  r.add("initial step", initial_step, "sqrt(d_s/g)", 1e-12, 1e6, "First time step tried.");
+  r.add("max steps", max_steps, "-", 1, 2000000000, "Step limit over the whole run.");
+  r.add("steady tolerance", steady_tolerance, "-", 0, 1,
+        "Stop once max|dh/dt| L/H0 and the change of sigma_s per output interval are both "
+        "below this; 0 runs to the end time.");
+}
+
+IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameters& p,
+                            const Observer& observer) {
+  using ARKode = dealii::SUNDIALS::ARKode<Vector>;
+  ARKode::AdditionalData data(0.0, p.end_time, p.initial_step, p.output_interval,
+                              /*minimum_step_size*/ 0.0, /*maximum_order*/ 3,
+                              /*maximum_non_linear_iterations*/ 10,
+                              /*implicit_function_is_linear*/ false,
+                              /*implicit_function_is_time_independent*/ true,
+                              /*mass_is_time_independent*/ true, 3, p.absolute_tolerance,
+                              p.relative_tolerance);
+  ARKode ode(data);
+  IntegrationReport report;
+  const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
+  const double scale = std::max(1e-300, (volume0[0] + volume0[1]) / model.length());
+  // Positivity guard: a Newton iterate that goes negative is a recoverable failure, so ARKode
+  // retries the step with a smaller size. The tolerance is round-off on the layer scale.
+  const double negative_limit = -1e-14 * scale;
+
+  ode.implicit_function = [&](double, const Vector& y, Vector& f) -> int {
+    if (model.min_thickness(y) < negative_limit) return 1;
+    model.rhs(y, f);
+    return 0;
+  };
+  ode.jacobian_times_setup = [&](double, const Vector& y, const Vector&) -> int {
+    model.assemble_jacobian(y);
+    return 0;
+  };
+  ode.jacobian_times_vector = [&](const Vector& v, Vector& Jv, double, const Vector&,
+                                  const Vector&) -> int {
+    model.jacobian().vmult(Jv, v);
+    return 0;
+  };
+  dealii::SparseMatrix<double> system(model.sparsity());
+  dealii::SparseDirectUMFPACK lu;
+  ode.jacobian_preconditioner_setup = [&](double, const Vector& y, const Vector&, int jok,
+                                          int& jcur, double gamma) -> int {
+    if (!jok) model.assemble_jacobian(y);
+    jcur = jok ? 0 : 1;
+    system.copy_from(model.jacobian());
+    system *= -gamma;
+    for (unsigned int i = 0; i < system.m(); ++i) system.diag_element(i) += 1.0;
+    lu.initialize(system);
+    return 0;
+  };
+  ode.jacobian_preconditioner_solve = [&](double, const Vector&, const Vector&, const Vector& r,
+                                          Vector& z, double, double, int) -> int {
+    lu.vmult(z, r);
+    return 0;
+  };
+  ode.solve_linearized_system = [&](dealii::SUNDIALS::SundialsOperator<Vector>& op,
+                                    dealii::SUNDIALS::SundialsPreconditioner<Vector>& prec,
+                                    Vector& x, const Vector& b, double tol) -> int {
+    dealii::SolverControl control(50, std::max(tol, 1e-300), false, false);
+    dealii::SolverGMRES<Vector> gmres(control);
+    try {
+      gmres.solve(op, x, b, prec);
+    } catch (const std::exception&) {
+      return 1; // recoverable: ARKode retries with a smaller step
+    }
+    return 0;
+  };
+  ode.custom_setup = [&](void* mem) {
+    ARKStepSetTableNum(mem, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE);
+    ARKStepSetMaxNumSteps(mem, p.max_steps);
+    ARKStepSetMaxStep(mem, p.output_interval);
+  };
+
+  double previous_energy = model.energy(h), previous_sigma = model.segregation_index(h);
+  report.min_thickness = model.min_thickness(h);
+  Vector dhdt;
+  bool stop = false;
+  ode.output_step = [&](double t, const Vector& y, unsigned int) {
+    for (Layer l : {big_layer, small_layer}) {
+      const double err = std::abs(model.volume(y, l) - volume0[l]) / std::max(volume0[l], 1e-300);
+      report.max_volume_error[l] = std::max(report.max_volume_error[l], err);
+    }
+    report.min_thickness = std::min(report.min_thickness, model.min_thickness(y));
+    const double E = model.energy(y);
+    report.max_energy_rise = std::max(report.max_energy_rise, E - previous_energy);
+    previous_energy = E;
+    if (observer) observer(t, y);
+    if (p.steady_tolerance > 0 && t > 0) {
+      model.rhs(y, dhdt);
+      const double rate = dhdt.linfty_norm() * model.length() / scale;
+      const double sigma = model.segregation_index(y);
+      stop = rate < p.steady_tolerance && std::abs(sigma - previous_sigma) < p.steady_tolerance;
+      previous_sigma = sigma;
+    }
+  };
+  ode.solver_should_restart = [&](double, Vector&) { return false; };
+
+  // March one output interval at a time so the steady-state stop can end the run early.
+  double t = 0;
+  while (t < p.end_time * (1 - 1e-14) && !stop) {
+    const double next = std::min(p.end_time, t + p.output_interval);
+    ode.solve_ode_incrementally(h, next);
+    t = next;
+  }
+  void* mem = ode.get_arkode_memory();
+  ARKStepGetNumSteps(mem, &report.steps);
+  ARKStepGetNumErrTestFails(mem, &report.failed_steps);
+  ARKStepGetNumNonlinSolvIters(mem, &report.newton_iterations);
+  report.time = t;
+  report.steady = stop;
+  return report;
+}
+
+} // namespace ratchet::continuum

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Adaptive implicit time stepping of the two-layer model with SUNDIALS ARKode (through deal.II
+// 9.4's wrapper): an ESDIRK method with Newton; each Newton system (I - gamma J) x = b is solved
+// by GMRES preconditioned with a sparse LU of the assembled I - gamma J (exact Jacobian, so
+// GMRES converges in one or two iterations).
+
+#include "parameter_registry.h"
+#include "two_layer_model.h"
+
+#include <functional>
+#include <string>
+
+namespace ratchet::continuum {
+
+struct TimeParameters {
+  double end_time = 1e5;            ///< [sqrt(d_s/g)]
+  double output_interval = 1e3;     ///< observer called every this
+  double relative_tolerance = 1e-6; ///< ARKode error control
+  double absolute_tolerance = 1e-9; ///< [d_s]
+  double initial_step = 1e-2;
+  int max_steps = 1000000; ///< over the whole run
+  /// Steady-state stop: |dh/dt|_inf * L / H0 and the change of sigma_s over one output
+  /// interval both below this (0 = run to the end time).
+  double steady_tolerance = 0;
+
+  void declare(ParameterRegistry& r);
+};
+
+struct IntegrationReport {
+  double time = 0;
+  long steps = 0, failed_steps = 0, newton_iterations = 0;
+  bool steady = false;
+  double max_volume_error[2] = {0, 0}; ///< relative, over all outputs
+  double min_thickness = 0;            ///< over all outputs
+  double max_energy_rise = 0;          ///< largest E(t_k) - E(t_{k-1}) > 0 between outputs
+};
+
+/// Called at t = 0 and every output interval with the current state.
+using Observer = std::function<void(double t, const Vector& h)>;
+
+IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameters& p,
+                            const Observer& observer = {});
+
+} // namespace ratchet::continuum

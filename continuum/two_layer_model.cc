@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+#include "two_layer_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <stdexcept>
+
+namespace ratchet::continuum {
+
+namespace {
+double positive(double v) {
+  return v > 0 ? v : 0;
+}
+double negative(double v) {
+  return v < 0 ? -v : 0;
+}
+} // namespace
+
+TwoLayerModel::TwoLayerModel(double length, unsigned int cells, const ClosureValues& closures)
+    : length_(length), c_(closures), fe_(1), dofs_(mesh_) {
+  if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+      mesh_, std::vector<unsigned int>{cells}, dealii::Point<1>(0.0), dealii::Point<1>(length));
+  dofs_.distribute_dofs(fe_);
+  const unsigned int n = dofs_.n_dofs();
+  y_.assign(n, 0.0);
+  lumped_mass_.assign(n, 0.0);
+  {
+    std::vector<dealii::Point<1>> support(n);
+    dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dofs_, support);
+    for (unsigned int i = 0; i < n; ++i) y_[i] = support[i][0];
+  }
+  // Lumped mass with the nodal (trapezoidal) rule, edge weights from the exact Q1 stiffness.
+  const dealii::QTrapezoid<1> nodal;
+  const dealii::QGauss<1> gauss(2);
+  dealii::FEValues<1> mass_values(fe_, nodal, dealii::update_values | dealii::update_JxW_values);
+  dealii::FEValues<1> stiffness_values(fe_, gauss,
+                                       dealii::update_gradients | dealii::update_JxW_values);
+  std::vector<dealii::types::global_dof_index> local(fe_.dofs_per_cell);
+  for (const auto& cell : dofs_.active_cell_iterators()) {
+    cell->get_dof_indices(local);
+    mass_values.reinit(cell);
+    stiffness_values.reinit(cell);
+    for (unsigned int q = 0; q < nodal.size(); ++q)
+      for (unsigned int a = 0; a < local.size(); ++a)
+        lumped_mass_[local[a]] += mass_values.shape_value(a, q) * mass_values.JxW(q);
+    double k = 0;
+    for (unsigned int q = 0; q < gauss.size(); ++q)
+      k -= stiffness_values.shape_grad(0, q)[0] * stiffness_values.shape_grad(1, q)[0] *
+           stiffness_values.JxW(q);
+    edges_.push_back({static_cast<unsigned int>(local[0]), static_cast<unsigned int>(local[1]), k});
+  }
+  // Jacobian pattern: every edge couples both nodes in both layers.
+  dealii::DynamicSparsityPattern dsp(2 * n, 2 * n);
+  for (unsigned int i = 0; i < 2 * n; ++i) dsp.add(i, i);
+  for (const Edge& e : edges_)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (unsigned int p : {e.i, e.j})
+          for (unsigned int q : {e.i, e.j}) dsp.add(a * n + p, b * n + q);
+  sparsity_.copy_from(dsp);
+  jacobian_.reinit(sparsity_);
+}
+
+Vector TwoLayerModel::make_state(double big_thickness, double small_thickness) const {
+  Vector h(2 * nodes());
+  for (unsigned int i = 0; i < nodes(); ++i)
+    h[index(big_layer, i)] = big_thickness, h[index(small_layer, i)] = small_thickness;
+  return h;
+}
+
+double TwoLayerModel::mobility(Layer l) const {
+  return l == big_layer ? c_.mobility_big : c_.mobility_small;
+}
+double TwoLayerModel::force(Layer l) const {
+  return l == big_layer ? c_.wall_force_big : c_.wall_force_small;
+}
+double TwoLayerModel::entropy_weight(Layer l) const {
+  const double m = mobility(l), D = l == big_layer ? c_.diffusion_big : c_.diffusion_small;
+  return m > 0 ? D / m : 0.0;
+}
+
+double TwoLayerModel::potential(const Vector& h, Layer l, unsigned int i) const {
+  const double Kg = c_.earth_pressure; // g = 1
+  const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)];
+  const double head = l == big_layer ? hb + hs : hs + c_.pressure_ratio() * hb;
+  const double own = l == big_layer ? hb : hs;
+  const double ew = entropy_weight(l);
+  return Kg * head - force(l) * y_[i] +
+         (ew > 0 ? ew * std::log(std::max(own, 0.0) + kLogFloor) : 0);
+}
+
+double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) const {
+  const double ew = entropy_weight(l);
+  return c_.earth_pressure + (ew > 0 ? ew / (std::max(h[index(l, i)], 0.0) + kLogFloor) : 0);
+}
+
+void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
+  dhdt.reinit(h.size());
+  for (Layer l : {big_layer, small_layer}) {
+    const double m = mobility(l);
+    if (m == 0) continue;
+    for (const Edge& e : edges_) {
+      const double xi = potential(h, l, e.i) - potential(h, l, e.j);
+      const double flux =
+          m * e.k * (positive(xi) * h[index(l, e.i)] - negative(xi) * h[index(l, e.j)]);
+      dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
+      dhdt[index(l, e.j)] += flux / lumped_mass_[e.j];
+    }
+  }
+}
+
+void TwoLayerModel::assemble_jacobian(const Vector& h) {
+  jacobian_ = 0;
+  const double Kg = c_.earth_pressure;
+  for (Layer l : {big_layer, small_layer}) {
+    const double m = mobility(l);
+    if (m == 0) continue;
+    const Layer o = l == big_layer ? small_layer : big_layer;
+    const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio(); // d mu_l / d h_o
+    for (const Edge& e : edges_) {
+      const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
+      const double xi = potential(h, l, e.i) - potential(h, l, e.j);
+      // Upwind thickness; at xi = 0 (rest) the mean, a continuous choice for Newton.
+      const double up = xi > 0 ? hi : xi < 0 ? hj : 0.5 * (hi + hj);
+      const double a = m * e.k;
+      // dF/du for u = h_l,i  h_l,j  h_o,i  h_o,j.
+      const unsigned int cols[4] = {index(l, e.i), index(l, e.j), index(o, e.i), index(o, e.j)};
+      const double dF[4] = {a * (up * potential_slope(h, l, e.i) + positive(xi)),
+                            a * (-up * potential_slope(h, l, e.j) - negative(xi)), a * up * cross,
+                            -a * up * cross};
+      for (int c = 0; c < 4; ++c) {
+        jacobian_.add(index(l, e.i), cols[c], -dF[c] / lumped_mass_[e.i]);
+        jacobian_.add(index(l, e.j), cols[c], dF[c] / lumped_mass_[e.j]);
+      }
+    }
+  }
+}
+
+double TwoLayerModel::volume(const Vector& h, Layer l) const {
+  double v = 0;
+  for (unsigned int i = 0; i < nodes(); ++i) v += lumped_mass_[i] * h[index(l, i)];
+  return v;
+}
+
+double TwoLayerModel::centroid(const Vector& h, Layer l) const {
+  double v = 0, m = 0;
+  for (unsigned int i = 0; i < nodes(); ++i)
+    v += lumped_mass_[i] * h[index(l, i)], m += lumped_mass_[i] * h[index(l, i)] * y_[i];
+  return v > 0 ? m / v : 0.5 * length_;
+}
+
+double TwoLayerModel::segregation_index(const Vector& h) const {
+  return 2.0 * (centroid(h, big_layer) - centroid(h, small_layer)) / length_;
+}
+
+double TwoLayerModel::energy(const Vector& h) const {
+  const double Kg = c_.earth_pressure, r = c_.pressure_ratio();
+  auto phi = [](double v) {
+    const double u = std::max(v, 0.0) + kLogFloor;
+    return u * std::log(u) - v;
+  };
+  double E = 0;
+  for (unsigned int i = 0; i < nodes(); ++i) {
+    const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)], y = y_[i];
+    const double e = r * (0.5 * Kg * hb * hb - c_.wall_force_big * y * hb) + 0.5 * Kg * hs * hs -
+                     c_.wall_force_small * y * hs + r * Kg * hb * hs +
+                     r * entropy_weight(big_layer) * phi(hb) +
+                     entropy_weight(small_layer) * phi(hs);
+    E += lumped_mass_[i] * e;
+  }
+  return E;
+}
+
+double TwoLayerModel::min_thickness(const Vector& h) const {
+  return h.size() ? *std::min_element(h.begin(), h.end()) : 0.0;
+}
+
+} // namespace ratchet::continuum

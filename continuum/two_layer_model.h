@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The semi-discrete two-layer model: continuous Q1 elements on a 1D mesh of the channel axis,
+// lumped mass, and edge fluxes in potential form with upwind thickness (Bailo, Carrillo & Hu
+// 2020). For layer l with chemical potential mu_l = w_l + (D_l/m_l) ln h_l,
+//   M_i dh_i/dt = - sum_j F_ij,   F_ij = m k_ij [ (mu_i - mu_j)^+ h_i - (mu_i - mu_j)^- h_j ],
+// with k_ij = -int phi_i' phi_j' >= 0. This is conservative (F_ij = -F_ji), keeps h >= 0 (the
+// flux out of a node carries that node's thickness), is well balanced (constant mu gives zero
+// flux exactly) and dissipates the energy E below for any r in [0, 1].
+
+#include "closures.h"
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+#include <vector>
+
+namespace ratchet::continuum {
+
+using Vector = dealii::Vector<double>;
+
+enum Layer { big_layer = 0, small_layer = 1 };
+
+class TwoLayerModel {
+public:
+  /// Homogenised channel of length L (constant width) with `cells` elements.
+  TwoLayerModel(double length, unsigned int cells, const ClosureValues& closures);
+
+  unsigned int nodes() const { return static_cast<unsigned int>(y_.size()); }
+  /// State vector layout: h_b at the nodes, then h_s.
+  unsigned int index(Layer l, unsigned int node) const { return l * nodes() + node; }
+  Vector make_state(double big_thickness, double small_thickness) const;
+  const std::vector<double>& node_positions() const { return y_; }
+  double length() const { return length_; }
+  const ClosureValues& closures() const { return c_; }
+  const dealii::DoFHandler<1>& dof_handler() const { return dofs_; }
+
+  /// dh/dt = f(h).
+  void rhs(const Vector& h, Vector& dhdt) const;
+  /// J = df/dh at h, into jacobian().
+  void assemble_jacobian(const Vector& h);
+  const dealii::SparseMatrix<double>& jacobian() const { return jacobian_; }
+  const dealii::SparsityPattern& sparsity() const { return sparsity_; }
+
+  double volume(const Vector& h, Layer l) const; ///< int h_l dy
+  double centroid(const Vector& h, Layer l) const;
+  /// sigma_s = 2 (y_b^c - y_s^c) / L, the DEM's definition.
+  double segregation_index(const Vector& h) const;
+  /// E = int r (K g h_b^2/2 - f_b y h_b) + K g h_s^2/2 - f_s y h_s + r K g h_b h_s
+  ///       + r (D_b/m_b) phi(h_b) + (D_s/m_s) phi(h_s),  phi(h) = (h+e) ln(h+e) - h,
+  /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
+  double energy(const Vector& h) const;
+  double min_thickness(const Vector& h) const;
+
+  /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0).
+  static constexpr double kLogFloor = 1e-12;
+
+private:
+  struct Edge {
+    unsigned int i, j;
+    double k; ///< -int phi_i' phi_j' dy
+  };
+  double potential(const Vector& h, Layer l, unsigned int node) const;
+  double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l
+  double entropy_weight(Layer l) const; ///< D_l / m_l (0 for an immobile layer)
+  double mobility(Layer l) const;
+  double force(Layer l) const;
+
+  double length_;
+  ClosureValues c_;
+  dealii::Triangulation<1> mesh_;
+  dealii::FE_Q<1> fe_;
+  dealii::DoFHandler<1> dofs_;
+  std::vector<double> y_, lumped_mass_;
+  std::vector<Edge> edges_;
+  dealii::SparsityPattern sparsity_;
+  dealii::SparseMatrix<double> jacobian_;
+};
+
+} // namespace ratchet::continuum
