@@ -31,6 +31,7 @@ TwoLayerModel::TwoLayerModel(double length, unsigned int cells, const ClosureVal
   const unsigned int n = dofs_.n_dofs();
   y_.assign(n, 0.0);
   lumped_mass_.assign(n, 0.0);
+  mu_.assign(n, 0.0);
   {
     std::vector<dealii::Point<1>> support(n);
     dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dofs_, support);
@@ -106,8 +107,10 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
   for (Layer l : {big_layer, small_layer}) {
     const double m = mobility(l);
     if (m == 0) continue;
+    // Potentials once per node (each node has two edges).
+    for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
     for (const Edge& e : edges_) {
-      const double xi = potential(h, l, e.i) - potential(h, l, e.j);
+      const double xi = mu_[e.i] - mu_[e.j];
       const double flux =
           m * e.k * (positive(xi) * h[index(l, e.i)] - negative(xi) * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
@@ -124,9 +127,10 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
     if (m == 0) continue;
     const Layer o = l == big_layer ? small_layer : big_layer;
     const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio(); // d mu_l / d h_o
+    for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
     for (const Edge& e : edges_) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
-      const double xi = potential(h, l, e.i) - potential(h, l, e.j);
+      const double xi = mu_[e.i] - mu_[e.j];
       // Upwind thickness; at xi = 0 (rest) the mean, a continuous choice for Newton.
       const double up = xi > 0 ? hi : xi < 0 ? hj : 0.5 * (hi + hj);
       const double a = m * e.k;

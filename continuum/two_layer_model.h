@@ -76,6 +76,7 @@ private:
   dealii::DoFHandler<1> dofs_;
   std::vector<double> y_, lumped_mass_;
   std::vector<Edge> edges_;
+  mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> jacobian_;
 };
