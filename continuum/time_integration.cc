@@ -116,7 +116,6 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
       previous_sigma = sigma;
     }
   };
-  ode.solver_should_restart = [&](double, Vector&) { return false; };
 
   // March one output interval at a time so the steady-state stop can end the run early.
   double t = 0;

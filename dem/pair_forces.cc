@@ -60,7 +60,7 @@ std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::siz
   double* __restrict cdz = s.cdz.data();
   std::size_t nc = 0, k = k0;
 #ifdef __AVX512F__
-  // Eight candidates at a time; the contacts among them are packed with compress stores.
+  // Eight candidates at a time; the contacts among them are packed by compress.
   for (; k < k1; k += 8) {
     const __mmask8 live = k1 - k >= 8 ? 0xFF : static_cast<__mmask8>((1u << (k1 - k)) - 1);
     const __m256i vi = _mm256_maskz_loadu_epi32(live, pi + k);
@@ -218,7 +218,8 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
   s.pair_contacts += nc;
 }
 
-/// Grains in blocks, so that the per-contact buffers of the three passes stay in cache.
+/// Grains in blocks, which bounds the per-contact buffers (blocks of 64 to 1,024 grains ran
+/// at the same speed; one block per thread range measured about 2 % slower, within noise).
 template <bool kPeriodic, bool kEnergy, bool kPressure>
 void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
                  std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
