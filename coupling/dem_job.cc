@@ -128,6 +128,7 @@ int run_dem_job(const DemJobOptions& opt) {
       for (const auto& o : opt.overrides) d->file.apply_override(o);
       dir = opt.output_dir.empty() ? fs::path(c.output.directory) : fs::path(opt.output_dir);
     }
+    c.convert_to_internal_units();
     try {
       geometry = std::make_unique<dem::ChannelGeometry>(c.channel);
     } catch (const std::invalid_argument& e) {

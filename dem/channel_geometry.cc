@@ -18,17 +18,22 @@ void ChannelParameters::declare(ParameterRegistry& r) {
                "axially by 'offset'; polyline file: sidewalls read from 'sidewall file'.");
   r.add("sections", sections, "-", 1, 1000,
         "Number n of trapezoidal sections (1: single trapezium).");
-  r.add("section length", section_length, "d_s", 1.0, 1e4, "Axial length L_s of a section.");
-  r.add("lower width", lower_width, "d_s", 1.0, 1e4, "Width l_w at the narrow end of a section.");
+  r.add("section length", section_length, "d_s or mm", 1.0, 1e4, "Axial length L_s of a section.");
+  r.add("lower width", lower_width, "d_s or mm", 1.0, 1e4, "Width l_w at the narrow end of a section.");
   r.add("taper angle", taper_angle_deg, "degrees", 1.0, 89.0,
         "Angle alpha between a slanted sidewall and the shaking direction x; "
         "u_w = l_w + 2 L_s cot(alpha).");
-  r.add("offset", offset, "d_s", 0.0, 1e4,
+  r.add("offset", offset, "d_s or mm", 0.0, 1e4,
         "Axial offset l_o of the right sidewall pattern (staggered layout), 0 <= l_o <= L_s/2.");
-  r.add("wall height", wall_height, "d_s", 0.5, 1e4,
+  r.add("wall height", wall_height, "d_s or mm", 0.5, 1e4,
         "Height of side and end walls. Grains are kicked to z of about 25 at 105 rpm; 40 keeps "
         "them in.");
   r.add("periodic", periodic, "Axially periodic channel (whole sections, no end walls).");
+  r.add_choice("length unit", length_unit, {"d_s", "mm"},
+               "Unit of section length, lower width, offset, wall height and shaking/amplitude "
+               "as written in this file. mm: converted once, on reading, with shaking/small "
+               "grain diameter (the allowed ranges above apply to the numbers as written). "
+               "Polyline files are always in d_s.");
   r.add_text("sidewall file", sidewall_file,
              "Polyline file for layout = polyline file: lines 'left x y' or 'right x y' in d_s, "
              "y running from 0 to L_t.");

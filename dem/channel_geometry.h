@@ -20,6 +20,7 @@ struct ChannelParameters {
   double wall_height = 40.0;       ///< sidewall and end-wall height [d_s]
   bool periodic = false;           ///< axially periodic, no end walls
   std::string sidewall_file;       ///< polyline file for layout = polyline file
+  std::string length_unit = "d_s"; ///< unit of the lengths above as written: d_s | mm
 
   void declare(ParameterRegistry& r);
   /// Throws std::invalid_argument naming the parameter, value and allowed range.

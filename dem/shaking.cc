@@ -7,7 +7,8 @@ namespace ratchet::dem {
 
 void ShakingParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "shaking");
-  r.add("amplitude", amplitude, "d_s", 0.0, 1e3, "Shaking amplitude A (14 d_s = 7 cm for 5 mm).");
+  r.add("amplitude", amplitude, "d_s or mm", 0.0, 1e3,
+        "Shaking amplitude A (14 d_s = 70 mm for d_s = 5 mm); unit: channel/length unit.");
   r.add("frequency", frequency_rpm, "rpm", 0.0, 1e4,
         "Shaking frequency N; omega = 2 pi (N/60) sqrt(d_s/g).");
   r.add("small grain diameter", small_diameter_mm, "mm", 1e-3, 1e3,

@@ -17,7 +17,8 @@ target_link_libraries(dem_tests PRIVATE ratchet_dem GTest::gtest_main)
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS dem ENVIRONMENT OMP_NUM_THREADS=1)
 
-add_executable(coupling_tests coupling/test_bad_input.cc coupling/test_hdf5_output.cc)
+add_executable(coupling_tests coupling/test_bad_input.cc coupling/test_hdf5_output.cc
+                              coupling/test_length_unit.cc)
 target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupling)
 

@@ -2,6 +2,7 @@
 #include "dem_case.h"
 
 #include "parameter_file.h"
+#include "units.h"
 
 #include <cmath>
 #include <fstream>
@@ -27,6 +28,15 @@ void DemCase::declare(ParameterRegistry& r) {
   diagnostics.declare(r);
   run.declare(r);
   output.declare(r);
+}
+
+void DemCase::convert_to_internal_units() {
+  if (channel.length_unit != "mm") return;
+  const double d_s_mm = shaking.small_diameter_mm;
+  for (double* length : {&channel.section_length, &channel.lower_width, &channel.offset,
+                         &channel.wall_height, &shaking.amplitude})
+    *length = units::length_from_mm(*length, d_s_mm);
+  channel.length_unit = "d_s";
 }
 
 void DemCase::validate(const dem::ChannelGeometry& geometry) const {

@@ -35,6 +35,8 @@ struct DemCase {
   OutputParameters output;
 
   void declare(ParameterRegistry& r);
+  /// Lengths given in mm (channel/length unit) to d_s: the one place where this happens.
+  void convert_to_internal_units();
   /// Cross-parameter checks; throws ParameterError naming parameter, value and allowed range.
   void validate(const dem::ChannelGeometry& geometry) const;
 };

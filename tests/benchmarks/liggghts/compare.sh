@@ -2,8 +2,18 @@
 # Ratchet against LIGGGHTS 3.8 on the same scene, same cores, same run (the machine is noisy):
 # the settled 60-degree bed (6825 grains), k_n = 1e6, dt = t_c/50, 105 rpm, STEPS steps.
 # Usage (from a build directory with the benchmark built): compare.sh [steps]
-# Needs the Debian package liggghts (and openmpi-bin for two ranks).
+# Installs the Debian packages liggghts and openmpi-bin (two ranks) if they are missing.
 set -euo pipefail
+missing=()
+for p in liggghts openmpi-bin; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "compare.sh: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
 steps="${1:-20000}"
 here="$(cd "$(dirname "$0")" && pwd)"
 bench="${BENCH:-$PWD/tests/dem_benchmark}"
