@@ -12,6 +12,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
+# deal_ii_initialize_cached_variables() empties the per-configuration flags (deal.II's own
+# targets get theirs from DEAL_II_SETUP_TARGET): without this, Release compiles at -O0.
+if(CMAKE_CXX_FLAGS_RELEASE STREQUAL "")
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+endif()
+if(CMAKE_CXX_FLAGS_DEBUG STREQUAL "")
+  set(CMAKE_CXX_FLAGS_DEBUG "-O0 -g")
+endif()
 option(RATCHET_NATIVE "Tune the DEM core for this CPU (-march=native)" ON)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
