@@ -2,6 +2,7 @@
 # The two-layer depth-averaged segregation model: deal.II finite elements, SUNDIALS ARKode.
 add_library(ratchet_continuum
   closures.cc
+  layer_diagnostics.cc
   time_integration.cc
   two_layer_model.cc
 )

@@ -1,14 +1,117 @@
 // SPDX-License-Identifier: MIT
 #include "closures.h"
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 namespace ratchet::continuum {
 
+namespace {
+double& closure_field(ClosureValues& v, int column) {
+  double* fields[] = {&v.wall_force_big,  &v.wall_force_small, &v.mobility_big,
+                      &v.mobility_small,  &v.diffusion_big,    &v.diffusion_small,
+                      &v.pressure_factor, &v.earth_pressure};
+  return *fields[column];
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  return out;
+}
+} // namespace
+
+const std::vector<std::string>& ClosureTable::column_names() {
+  static const std::vector<std::string> names{
+      "wall_force_big", "wall_force_small", "mobility_big",    "mobility_small",
+      "diffusion_big",  "diffusion_small",  "pressure_factor", "earth_pressure"};
+  return names;
+}
+
+ClosureTable ClosureTable::read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("closure table " + path + " cannot be opened");
+  ClosureTable t;
+  t.path_ = path;
+  std::string line;
+  int number = 0;
+  bool header = false;
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("closure table " + path + ", line " + std::to_string(number) +
+                                ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto cells = split_csv(line);
+    if (!header) {
+      if (cells.empty() || cells[0] != "frequency") fail("the first column must be 'frequency'");
+      for (std::size_t c = 1; c < cells.size(); ++c) {
+        const auto& names = column_names();
+        const auto it = std::find(names.begin(), names.end(), cells[c]);
+        if (it == names.end()) fail("unknown column '" + cells[c] + "'");
+        t.columns_.push_back(static_cast<int>(it - names.begin()));
+      }
+      header = true;
+      continue;
+    }
+    if (cells.size() != t.columns_.size() + 1)
+      fail(std::to_string(cells.size()) + " values, expected " +
+           std::to_string(t.columns_.size() + 1));
+    std::vector<double> row;
+    for (const auto& cell : cells) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(cell, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != cell.size() || cell.empty()) fail("'" + cell + "' is not a number");
+      row.push_back(v);
+    }
+    if (!t.rpm_.empty() && row[0] <= t.rpm_.back()) fail("frequency must increase strictly");
+    t.rpm_.push_back(row[0]);
+    t.rows_.emplace_back(row.begin() + 1, row.end());
+  }
+  if (t.rpm_.empty()) fail("no rows");
+  return t;
+}
+
+ClosureValues ClosureTable::at(double rpm, ClosureValues v) const {
+  if (rpm < rpm_.front() - 1e-9 || rpm > rpm_.back() + 1e-9) {
+    std::ostringstream m;
+    m << "shaking/frequency = " << rpm << " rpm lies outside the closure table " << path_
+      << " (allowed [" << rpm_.front() << ", " << rpm_.back() << "] rpm)";
+    throw std::invalid_argument(m.str());
+  }
+  std::size_t k = 0;
+  while (k + 2 < rpm_.size() && rpm > rpm_[k + 1]) ++k;
+  const double w = rpm_.size() == 1 ? 0.0 : (rpm - rpm_[k]) / (rpm_[k + 1] - rpm_[k]);
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const double a = rows_[k][c], b = rpm_.size() == 1 ? a : rows_[k + 1][c];
+    closure_field(v, columns_[c]) = a + std::clamp(w, 0.0, 1.0) * (b - a);
+  }
+  return v;
+}
+
 void ClosureParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "closures");
   ClosureValues& v = values;
+  r.add_choice("source", source, {"constants", "table"},
+               "constants: the values below at every frequency; table: the columns of 'table "
+               "file' interpolated linearly in N (columns it lacks keep the values below).");
+  r.add_text("table file", table_file,
+             "CSV closure table for source = table (format: docs/continuum.md); relative to "
+             "the case file's folder.");
   r.add("wall force big", v.wall_force_big, "g", -100, 100,
         "f_b: period-averaged axial push of the sidewalls per unit mass of the top layer.");
   r.add("wall force small", v.wall_force_small, "g", -100, 100,
@@ -26,24 +129,38 @@ void ClosureParameters::declare(ParameterRegistry& r) {
   r.add("earth pressure", v.earth_pressure, "-", 1e-6, 100,
         "K: ratio of axial to vertical normal stress in the layers.");
   r.add("density ratio", v.density_ratio, "-", 0.01, 100, "rho_b / rho_s of the two layers.");
-  r.add("frequency", frequency_rpm, "rpm", 1, 1000, "Shaking frequency N.");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
   r.add("threshold small", threshold_small_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the bottom layer.");
 }
 
-ClosureValues ClosureParameters::at_frequency() const {
-  ClosureValues v = values;
+void ClosureParameters::load(const std::string& base_dir) {
+  table_.clear();
+  if (source != "table") return;
+  if (table_file.empty())
+    throw std::invalid_argument("closures/table file is empty but closures/source = table");
+  std::filesystem::path p(table_file);
+  if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+  table_.push_back(ClosureTable::read_csv(p.string()));
+}
+
+ClosureValues ClosureParameters::at_frequency(double rpm) const {
+  ClosureValues v = table_.empty() ? values : table_.front().at(rpm, values);
   if (v.pressure_ratio() > 1.0) {
     std::ostringstream m;
-    m << "closures/pressure factor x closures/density ratio = " << v.pressure_ratio()
-      << " (r = kappa_P rho_b/rho_s): allowed range [0, 1]; the two-layer model is ill-posed "
-         "for r > 1";
+    m << "closures/pressure factor x closures/density ratio = " << v.pressure_ratio() << " at "
+      << rpm << " rpm (r = kappa_P rho_b/rho_s): allowed range [0, 1]; the two-layer model is "
+      << "ill-posed for r > 1";
     throw std::invalid_argument(m.str());
   }
-  if (frequency_rpm < threshold_big_rpm) v.mobility_big = v.diffusion_big = 0;
-  if (frequency_rpm < threshold_small_rpm) v.mobility_small = v.diffusion_small = 0;
+  if (v.pressure_ratio() < 0 || v.mobility_big < 0 || v.mobility_small < 0 ||
+      v.diffusion_big < 0 || v.diffusion_small < 0 || v.earth_pressure <= 0)
+    throw std::invalid_argument("closures at " + std::to_string(rpm) +
+                                " rpm: mobilities, diffusivities and kappa_P must be >= 0 and "
+                                "K > 0 (check the closure table)");
+  if (rpm < threshold_big_rpm) v.mobility_big = v.diffusion_big = 0;
+  if (rpm < threshold_small_rpm) v.mobility_small = v.diffusion_small = 0;
   return v;
 }
 

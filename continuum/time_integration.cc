@@ -9,9 +9,21 @@
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/sundials/arkode.h>
+#include <deal.II/sundials/n_vector.h>
 #include <stdexcept>
 
 namespace ratchet::continuum {
+
+namespace {
+/// The running integration's positivity projection, for the C callback ARKode calls after
+/// each accepted step (ARKode's user data belongs to deal.II's wrapper).
+thread_local std::function<void(Vector&)>* accepted_step_projection = nullptr;
+
+int project_accepted_step(realtype, N_Vector y, void*) {
+  (*accepted_step_projection)(*dealii::SUNDIALS::internal::unwrap_nvector<Vector>(y));
+  return 0;
+}
+} // namespace
 
 void TimeParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "time");
@@ -41,9 +53,26 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   IntegrationReport report;
   const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
   const double scale = std::max(1e-300, (volume0[0] + volume0[1]) / model.length());
-  // Positivity guard: a Newton iterate that goes negative is a recoverable failure, so ARKode
-  // retries the step with a smaller size. The tolerance is round-off on the layer scale.
-  const double negative_limit = -1e-14 * scale;
+  // Positivity guard: a Newton iterate more negative than the absolute tolerance means the step
+  // is too long for the accuracy asked, so it is a recoverable failure and ARKode retries the
+  // step shorter. (Round-off as the limit, tried first, made the step size collapse at loose
+  // tolerances: 160 cells at rtol 1e-4 stopped at t = 195.)
+  const double negative_limit = -p.absolute_tolerance;
+  // An accepted ESDIRK step is a combination of stages and may dip below zero by about the
+  // error tolerance near a contact line; the next step's explicit first stage would then fail
+  // without recovery. Each layer's negative part is removed and taken, in proportion, from its
+  // positive nodes: mass stays exact, h >= 0, and the change is of the size of the error.
+  std::function<void(Vector&)> projection = [&](Vector& y) {
+    for (Layer l : {big_layer, small_layer}) {
+      const double moved = model.project_to_nonnegative(y, l);
+      if (moved > 0) {
+        ++report.projections;
+        report.max_projected_fraction =
+            std::max(report.max_projected_fraction, moved / std::max(volume0[l], 1e-300));
+      }
+    }
+  };
+  accepted_step_projection = &projection;
 
   ode.implicit_function = [&](double, const Vector& y, Vector& f) -> int {
     if (model.min_thickness(y) < negative_limit) return 1;
@@ -92,6 +121,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     ARKStepSetTableNum(mem, ARKODE_ESDIRK324L2SA_4_2_3, ARKODE_ERK_NONE);
     ARKStepSetMaxNumSteps(mem, p.max_steps);
     ARKStepSetMaxStep(mem, p.output_interval);
+    ARKStepSetPostprocessStepFn(mem, project_accepted_step);
   };
 
   double previous_energy = model.energy(h), previous_sigma = model.segregation_index(h);
@@ -122,8 +152,18 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   while (t < p.end_time * (1 - 1e-14) && !stop) {
     const double next = std::min(p.end_time, t + p.output_interval);
     ode.solve_ode_incrementally(h, next);
+    // deal.II 9.4 checks ARKode's return flag only in debug builds: check the time reached.
+    double reached = 0;
+    ARKStepGetCurrentTime(ode.get_arkode_memory(), &reached);
+    if (reached < next - 1e-12 * std::max(1.0, next)) {
+      accepted_step_projection = nullptr;
+      throw std::runtime_error("continuum: ARKode could not advance past t = " +
+                               std::to_string(reached) + " (target " + std::to_string(next) +
+                               "): the step size collapsed");
+    }
     t = next;
   }
+  accepted_step_projection = nullptr;
   void* mem = ode.get_arkode_memory();
   ARKStepGetNumSteps(mem, &report.steps);
   ARKStepGetNumErrTestFails(mem, &report.failed_steps);

@@ -34,6 +34,8 @@ struct IntegrationReport {
   double max_volume_error[2] = {0, 0}; ///< relative, over all outputs
   double min_thickness = 0;            ///< over all outputs
   double max_energy_rise = 0;          ///< largest E(t_k) - E(t_{k-1}) > 0 between outputs
+  long projections = 0;                ///< accepted steps whose negative part was removed
+  double max_projected_fraction = 0;   ///< largest mass moved by one projection / volume
 };
 
 /// Called at t = 0 and every output interval with the current state.

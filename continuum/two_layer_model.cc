@@ -22,41 +22,96 @@ double negative(double v) {
 }
 } // namespace
 
-TwoLayerModel::TwoLayerModel(double length, unsigned int cells, const ClosureValues& closures)
-    : length_(length), c_(closures), fe_(1), dofs_(mesh_) {
+ChannelProfile ChannelProfile::uniform(double length, double width) {
+  ChannelProfile p;
+  p.length = length;
+  p.width = [width](double) { return width; };
+  return p;
+}
+
+double ChannelProfile::area() const {
+  // Exact for W linear between breaks (Gauss, 2 points on each of 64 pieces per interval).
+  std::vector<double> knots{0.0};
+  for (double b : breaks)
+    if (b > 0 && b < length) knots.push_back(b);
+  knots.push_back(length);
+  std::sort(knots.begin(), knots.end());
+  const dealii::QGauss<1> gauss(2);
+  double a = 0;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k)
+    for (int piece = 0; piece < 64; ++piece) {
+      const double y0 = knots[k] + (knots[k + 1] - knots[k]) * piece / 64.0;
+      const double dy = (knots[k + 1] - knots[k]) / 64.0;
+      for (unsigned int q = 0; q < gauss.size(); ++q)
+        a += gauss.weight(q) * dy * width(y0 + dy * gauss.point(q)[0]);
+    }
+  return a;
+}
+
+namespace {
+/// Cell sizes for about `cells` elements over [0, L] with a node at every break.
+std::vector<double> cell_sizes(const ChannelProfile& p, unsigned int cells) {
+  std::vector<double> knots{0.0};
+  for (double b : p.breaks)
+    if (b > 1e-12 * p.length && b < p.length * (1 - 1e-12)) knots.push_back(b);
+  knots.push_back(p.length);
+  std::sort(knots.begin(), knots.end());
+  knots.erase(std::unique(knots.begin(), knots.end(),
+                          [&](double a, double b) { return b - a < 1e-12 * p.length; }),
+              knots.end());
+  const double target = p.length / cells;
+  std::vector<double> sizes;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const double span = knots[k + 1] - knots[k];
+    const auto n = static_cast<unsigned int>(std::max(1.0, std::round(span / target)));
+    sizes.insert(sizes.end(), n, span / n);
+  }
+  return sizes;
+}
+} // namespace
+
+TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
+                             const ClosureValues& closures)
+    : length_(profile.length), c_(closures), fe_(1), dofs_(mesh_) {
   if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
-  dealii::GridGenerator::subdivided_hyper_rectangle(
-      mesh_, std::vector<unsigned int>{cells}, dealii::Point<1>(0.0), dealii::Point<1>(length));
+  const std::vector<std::vector<double>> sizes{cell_sizes(profile, cells)};
+  dealii::GridGenerator::subdivided_hyper_rectangle(mesh_, sizes, dealii::Point<1>(0.0),
+                                                    dealii::Point<1>(length_));
   dofs_.distribute_dofs(fe_);
   const unsigned int n = dofs_.n_dofs();
   y_.assign(n, 0.0);
   lumped_mass_.assign(n, 0.0);
+  node_width_.assign(n, 0.0);
   mu_.assign(n, 0.0);
   {
     std::vector<dealii::Point<1>> support(n);
     dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dofs_, support);
     for (unsigned int i = 0; i < n; ++i) y_[i] = support[i][0];
   }
-  // Lumped mass with the nodal (trapezoidal) rule, edge weights from the exact Q1 stiffness.
-  const dealii::QTrapezoid<1> nodal;
-  const dealii::QGauss<1> gauss(2);
-  dealii::FEValues<1> mass_values(fe_, nodal, dealii::update_values | dealii::update_JxW_values);
-  dealii::FEValues<1> stiffness_values(fe_, gauss,
-                                       dealii::update_gradients | dealii::update_JxW_values);
+  // Lumped mass M_i = int W phi_i and edge weights k_ij = -int W phi_i' phi_j', both with a
+  // Gauss rule exact for W linear in the cell; W is sampled inside cells only, so a jump of W
+  // at a node (a step) is taken from each side.
+  const dealii::QGauss<1> gauss(3);
+  dealii::FEValues<1> values(fe_, gauss,
+                             dealii::update_values | dealii::update_gradients |
+                                 dealii::update_quadrature_points | dealii::update_JxW_values);
   std::vector<dealii::types::global_dof_index> local(fe_.dofs_per_cell);
+  std::vector<double> width_weight(n, 0.0);
   for (const auto& cell : dofs_.active_cell_iterators()) {
     cell->get_dof_indices(local);
-    mass_values.reinit(cell);
-    stiffness_values.reinit(cell);
-    for (unsigned int q = 0; q < nodal.size(); ++q)
-      for (unsigned int a = 0; a < local.size(); ++a)
-        lumped_mass_[local[a]] += mass_values.shape_value(a, q) * mass_values.JxW(q);
+    values.reinit(cell);
     double k = 0;
-    for (unsigned int q = 0; q < gauss.size(); ++q)
-      k -= stiffness_values.shape_grad(0, q)[0] * stiffness_values.shape_grad(1, q)[0] *
-           stiffness_values.JxW(q);
+    for (unsigned int q = 0; q < gauss.size(); ++q) {
+      const double W = profile.width(values.quadrature_point(q)[0]);
+      for (unsigned int a = 0; a < local.size(); ++a) {
+        lumped_mass_[local[a]] += W * values.shape_value(a, q) * values.JxW(q);
+        width_weight[local[a]] += values.shape_value(a, q) * values.JxW(q);
+      }
+      k -= W * values.shape_grad(0, q)[0] * values.shape_grad(1, q)[0] * values.JxW(q);
+    }
     edges_.push_back({static_cast<unsigned int>(local[0]), static_cast<unsigned int>(local[1]), k});
   }
+  for (unsigned int i = 0; i < n; ++i) node_width_[i] = lumped_mass_[i] / width_weight[i];
   // Jacobian pattern: every edge couples both nodes in both layers.
   dealii::DynamicSparsityPattern dsp(2 * n, 2 * n);
   for (unsigned int i = 0; i < 2 * n; ++i) dsp.add(i, i);
@@ -184,6 +239,21 @@ double TwoLayerModel::energy(const Vector& h) const {
 
 double TwoLayerModel::min_thickness(const Vector& h) const {
   return h.size() ? *std::min_element(h.begin(), h.end()) : 0.0;
+}
+
+double TwoLayerModel::project_to_nonnegative(Vector& h, Layer l) const {
+  double negative_part = 0, positive_part = 0;
+  for (unsigned int i = 0; i < nodes(); ++i) {
+    const double v = lumped_mass_[i] * h[index(l, i)];
+    (v < 0 ? negative_part : positive_part) += v;
+  }
+  if (negative_part == 0) return 0;
+  const double scale = positive_part > 0 ? (positive_part + negative_part) / positive_part : 0;
+  for (unsigned int i = 0; i < nodes(); ++i) {
+    double& v = h[index(l, i)];
+    v = v < 0 ? 0 : v * std::max(scale, 0.0);
+  }
+  return -negative_part;
 }
 
 } // namespace ratchet::continuum

@@ -16,6 +16,7 @@
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
+#include <functional>
 #include <vector>
 
 namespace ratchet::continuum {
@@ -24,16 +25,36 @@ using Vector = dealii::Vector<double>;
 
 enum Layer { big_layer = 0, small_layer = 1 };
 
+/// The channel as the model sees it: its length and width W(y). The homogenised variant has a
+/// constant W (the section-averaged width); the width-resolved one the sawtooth of the real
+/// channel, with `breaks` (section ends, stagger offsets) where W jumps or kinks: the mesh has
+/// a node at each, so that W is smooth inside every cell.
+struct ChannelProfile {
+  double length = 1;
+  std::function<double(double)> width = [](double) { return 1.0; };
+  std::vector<double> breaks;
+  static ChannelProfile uniform(double length, double width = 1.0);
+  double area() const; ///< int W dy
+};
+
+/// Mass balance d/dt (W h_l) + d/dy (W q_l) = 0 for both layers, discretised as above with
+/// W-weighted lumped mass M_i = int W phi_i and edge weights k_ij = -int W phi_i' phi_j'.
 class TwoLayerModel {
 public:
-  /// Homogenised channel of length L (constant width) with `cells` elements.
-  TwoLayerModel(double length, unsigned int cells, const ClosureValues& closures);
+  /// Channel `profile` meshed with about `cells` elements (a node at every break).
+  TwoLayerModel(const ChannelProfile& profile, unsigned int cells, const ClosureValues& closures);
+  /// Homogenised channel of length L and unit width.
+  TwoLayerModel(double length, unsigned int cells, const ClosureValues& closures)
+      : TwoLayerModel(ChannelProfile::uniform(length), cells, closures) {}
 
   unsigned int nodes() const { return static_cast<unsigned int>(y_.size()); }
   /// State vector layout: h_b at the nodes, then h_s.
   unsigned int index(Layer l, unsigned int node) const { return l * nodes() + node; }
   Vector make_state(double big_thickness, double small_thickness) const;
   const std::vector<double>& node_positions() const { return y_; }
+  /// M_i = int W phi_i: node i's share of the base area.
+  const std::vector<double>& node_areas() const { return lumped_mass_; }
+  double width_at_node(unsigned int i) const { return node_width_[i]; }
   double length() const { return length_; }
   const ClosureValues& closures() const { return c_; }
   const dealii::DoFHandler<1>& dof_handler() const { return dofs_; }
@@ -45,7 +66,7 @@ public:
   const dealii::SparseMatrix<double>& jacobian() const { return jacobian_; }
   const dealii::SparsityPattern& sparsity() const { return sparsity_; }
 
-  double volume(const Vector& h, Layer l) const; ///< int h_l dy
+  double volume(const Vector& h, Layer l) const; ///< int W h_l dy
   double centroid(const Vector& h, Layer l) const;
   /// sigma_s = 2 (y_b^c - y_s^c) / L, the DEM's definition.
   double segregation_index(const Vector& h) const;
@@ -54,6 +75,9 @@ public:
   /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
+  /// Sets the negative nodes of layer l to zero and scales its positive nodes so that the
+  /// volume is unchanged; returns the volume moved (0 if there was no negative node).
+  double project_to_nonnegative(Vector& h, Layer l) const;
 
   /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0).
   static constexpr double kLogFloor = 1e-12;
@@ -74,7 +98,7 @@ private:
   dealii::Triangulation<1> mesh_;
   dealii::FE_Q<1> fe_;
   dealii::DoFHandler<1> dofs_;
-  std::vector<double> y_, lumped_mass_;
+  std::vector<double> y_, lumped_mass_, node_width_;
   std::vector<Edge> edges_;
   mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
   dealii::SparsityPattern sparsity_;

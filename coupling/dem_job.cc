@@ -99,14 +99,14 @@ struct Declared {
 
 } // namespace
 
-std::string dem_parameters(const DemJobOptions& opt) {
+std::string dem_parameters(const JobOptions& opt) {
   Declared d;
   if (!opt.case_file.empty()) d.file.parse_file(opt.case_file);
   for (const auto& o : opt.overrides) d.file.apply_override(o);
   return d.file.print();
 }
 
-int run_dem_job(const DemJobOptions& opt) {
+int run_dem_job(const JobOptions& opt) {
   const double t_start = wall_now();
   auto d = std::make_unique<Declared>();
   io::DemCase& c = d->c;

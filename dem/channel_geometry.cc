@@ -207,6 +207,15 @@ double ChannelGeometry::right_x(double y) const {
   return polyline_x(right_, wrap(y));
 }
 
+std::vector<double> ChannelGeometry::width_breaks() const {
+  std::vector<double> y;
+  for (const auto* wall : {&left_, &right_})
+    for (const auto& v : *wall) y.push_back(v.second);
+  std::sort(y.begin(), y.end());
+  y.erase(std::unique(y.begin(), y.end()), y.end());
+  return y;
+}
+
 double ChannelGeometry::wrap(double y) const {
   if (!periodic_) return y;
   y = std::fmod(y, length_);

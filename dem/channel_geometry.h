@@ -60,6 +60,9 @@ public:
   bool contains(double x, double y) const;
   /// Minimum distance from (x, y) to any sidewall, end wall or step (diagnostic, slow).
   double wall_distance(double x, double y) const;
+  /// Axial positions of all sidewall vertices (steps, stagger offsets, polyline corners),
+  /// sorted: where the width jumps or kinks.
+  std::vector<double> width_breaks() const;
   /// Wrap an axial coordinate into [0, L_t) for periodic channels; identity otherwise.
   double wrap(double y) const;
 

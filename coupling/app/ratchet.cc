@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The ratchet executable: parses the command line and hands over to a job.
+#include "continuum_job.h"
 #include "dem_job.h"
 #include "parameter_file.h"
 #include "version.h"
@@ -18,15 +19,20 @@ const char* kUsage =
     "Commands:\n"
     "  dem [CASE.prm]         run a DEM simulation (without CASE.prm: the embedded default case,\n"
     "                         2 sections, 410 grains, 3 cycles at 105 rpm)\n"
-    "  parameters [CASE.prm]  print the documented parameter file of 'dem' (defaults, or the\n"
-    "                         case with its --set overrides applied)\n"
+    "  continuum [CASE.prm]   run the two-layer continuum model to steady state, at\n"
+    "                         shaking/frequency or over the sweep/frequencies list (without\n"
+    "                         CASE.prm: the paper's 60-degree channel, illustrative closures)\n"
+    "  parameters [dem|continuum] [CASE.prm]\n"
+    "                         print the documented parameter file of 'dem' (default) or\n"
+    "                         'continuum': defaults, or the case with its --set overrides\n"
     "\n"
-    "Options of 'dem':\n"
+    "Options of 'dem' and 'continuum':\n"
     "  --set SECTION/NAME=VALUE  override one parameter (repeatable), e.g.\n"
     "                            --set \"shaking/frequency=110\"\n"
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
     "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
+    "                            (dem only)\n"
     "  --force                   write into an existing, non-empty output folder\n"
     "  --quiet                   no progress lines\n"
     "  --validate                check the case and exit (0 valid, 2 not)\n"
@@ -55,10 +61,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    if (command != "dem" && command != "parameters")
+    if (command != "dem" && command != "continuum" && command != "parameters")
       return usage_error("unknown command '" + command + "'");
-    ratchet::DemJobOptions o;
-    for (int k = 2; k < argc; ++k) {
+    ratchet::JobOptions o;
+    int first = 2;
+    std::string model = "dem";
+    if (command == "parameters" && argc > 2 &&
+        (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0))
+      model = argv[2], first = 3;
+    for (int k = first; k < argc; ++k) {
       const std::string a = argv[k];
       auto value = [&](const char* what) -> std::string {
         if (k + 1 >= argc) throw std::invalid_argument(a + " needs " + what);
@@ -89,8 +100,14 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("more than one case file ('" + o.case_file + "', '" + a + "')");
     }
     if (command == "parameters") {
-      std::fputs(ratchet::dem_parameters(o).c_str(), stdout);
+      const std::string text =
+          model == "dem" ? ratchet::dem_parameters(o) : ratchet::continuum_parameters(o);
+      std::fputs(text.c_str(), stdout);
       return 0;
+    }
+    if (command == "continuum") {
+      if (o.resume) return usage_error("--resume is for 'dem' runs only");
+      return ratchet::run_continuum_job(o);
     }
     return ratchet::run_dem_job(o);
   } catch (const ratchet::io::ParameterError& e) {

@@ -30,13 +30,18 @@ void DemCase::declare(ParameterRegistry& r) {
   output.declare(r);
 }
 
-void DemCase::convert_to_internal_units() {
+void convert_lengths_to_internal_units(dem::ChannelParameters& channel,
+                                       dem::ShakingParameters& shaking) {
   if (channel.length_unit != "mm") return;
   const double d_s_mm = shaking.small_diameter_mm;
   for (double* length : {&channel.section_length, &channel.lower_width, &channel.offset,
                          &channel.wall_height, &shaking.amplitude})
     *length = units::length_from_mm(*length, d_s_mm);
   channel.length_unit = "d_s";
+}
+
+void DemCase::convert_to_internal_units() {
+  convert_lengths_to_internal_units(channel, shaking);
 }
 
 void DemCase::validate(const dem::ChannelGeometry& geometry) const {

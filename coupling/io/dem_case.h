@@ -23,6 +23,10 @@ struct OutputParameters {
   void declare(ParameterRegistry& r);
 };
 
+/// Lengths written in mm (channel/length unit) to d_s: the one place where this happens.
+void convert_lengths_to_internal_units(dem::ChannelParameters& channel,
+                                       dem::ShakingParameters& shaking);
+
 struct DemCase {
   dem::SpeciesParameters species;
   dem::ContactParameters contact;

@@ -146,10 +146,12 @@ void ParameterFile::add_list(const std::string& name, std::vector<double>& value
   const std::string range = range_text(min, max);
   std::string def;
   for (double v : value) def += (def.empty() ? "" : ", ") + format_number(v);
+  const bool may_be_empty = value.empty(); // a list whose default is empty may stay empty
   declare(name, def,
           doc + " [unit: " + unit + "; allowed: comma-separated numbers in " + range +
-              "; default: " + def + "]",
-          [&value, path, range, min, max](const std::string& s) {
+              (may_be_empty ? ", or empty" : "") + "; default: " + (def.empty() ? "empty" : def) +
+              "]",
+          [&value, path, range, min, max, may_be_empty](const std::string& s) {
             std::vector<double> out;
             std::stringstream ss(s);
             std::string item;
@@ -163,7 +165,8 @@ void ParameterFile::add_list(const std::string& name, std::vector<double>& value
                                      " is outside the allowed range " + range);
               out.push_back(v);
             }
-            if (out.empty()) throw ParameterError(path + " is empty (allowed " + range + ")");
+            if (out.empty() && !may_be_empty)
+              throw ParameterError(path + " is empty (allowed " + range + ")");
             value = out;
           });
 }

@@ -29,7 +29,7 @@ Outcome run_with(const std::string& prm_text, std::vector<std::string> overrides
     case_file = (base / "case.prm").string();
     std::ofstream(case_file) << prm_text;
   }
-  DemJobOptions o;
+  JobOptions o;
   o.case_file = case_file;
   o.overrides = std::move(overrides);
   o.output_dir = dir.string();
@@ -101,7 +101,7 @@ TEST(BadInput, MissingFiles) {
 }
 
 TEST(BadInput, ResumeWithoutCheckpoint) {
-  DemJobOptions o;
+  JobOptions o;
   o.resume = true;
   o.output_dir = (fs::path(::testing::TempDir()) / "ratchet_no_such_run").string();
   ::testing::internal::CaptureStderr();

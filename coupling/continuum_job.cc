@@ -1,0 +1,281 @@
+// SPDX-License-Identifier: MIT
+#include "continuum_job.h"
+
+#include "checkpoint.h"
+#include "continuum_case.h"
+#include "json_writer.h"
+#include "layer_diagnostics.h"
+#include "parameter_file.h"
+#include "units.h"
+#include "version.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/numerics/data_out.h>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+namespace ratchet {
+
+namespace fs = std::filesystem;
+using continuum::big_layer;
+using continuum::small_layer;
+
+namespace {
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Declared {
+  io::ParameterFile file;
+  io::ContinuumCase c;
+  Declared() { c.declare(file); }
+};
+
+void parse(Declared& d, const JobOptions& opt) {
+  if (!opt.case_file.empty()) d.file.parse_file(opt.case_file);
+  for (const auto& o : opt.overrides) d.file.apply_override(o);
+}
+
+/// One layer's nodal values, in the DoF order of the model's mesh.
+dealii::Vector<double> layer(const continuum::TwoLayerModel& m, const continuum::Vector& h,
+                             continuum::Layer l) {
+  dealii::Vector<double> v(m.nodes());
+  for (unsigned int i = 0; i < m.nodes(); ++i) v[i] = h[m.index(l, i)];
+  return v;
+}
+
+/// Fields of one output time as VTU, listed in a PVD record for ParaView.
+class FieldWriter {
+public:
+  explicit FieldWriter(fs::path dir) : dir_(std::move(dir)) {}
+  void write(const continuum::TwoLayerModel& m, const continuum::Vector& h, double t) {
+    const auto hb = layer(m, h, big_layer), hs = layer(m, h, small_layer);
+    dealii::Vector<double> surface(hb), pressure(hb), width(m.nodes());
+    surface += hs;
+    pressure *= m.closures().pressure_ratio();
+    for (unsigned int i = 0; i < m.nodes(); ++i) width[i] = m.width_at_node(i);
+    dealii::DataOut<1> out;
+    out.attach_dof_handler(m.dof_handler());
+    out.add_data_vector(hb, "h_b");
+    out.add_data_vector(hs, "h_s");
+    out.add_data_vector(surface, "surface");
+    out.add_data_vector(hs, "interface");
+    out.add_data_vector(pressure, "P");
+    out.add_data_vector(width, "width");
+    out.build_patches();
+    char name[64];
+    std::snprintf(name, sizeof name, "fields_%05zu.vtu", records_.size());
+    std::ostringstream vtu;
+    out.write_vtu(vtu);
+    dem::write_file_atomically((dir_ / name).string(), vtu.str());
+    records_.emplace_back(t, std::string(name));
+    std::ostringstream pvd;
+    dealii::DataOutBase::write_pvd_record(pvd, records_);
+    dem::write_file_atomically((dir_ / "fields.pvd").string(), pvd.str());
+  }
+
+private:
+  fs::path dir_;
+  std::vector<std::pair<double, std::string>> records_;
+};
+
+struct FrequencyResult {
+  double rpm = 0, seconds = 0;
+  continuum::IntegrationReport report;
+  continuum::LayerDiagnostics final;
+  double steady_time = -1; ///< < 0: not reached
+};
+
+/// The model at one frequency, from flat layers to steady state (or the end time).
+FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::path& dir,
+                              bool quiet) {
+  const double t0 = wall_now();
+  const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
+  const continuum::ChannelProfile profile = c.profile();
+  const unsigned int cells = static_cast<unsigned int>(c.model.cells_per_section * c.channel.sections);
+  continuum::TwoLayerModel model(profile, cells, closures);
+  const double area = profile.area();
+  continuum::Vector h = model.make_state(c.big_volume() / area, c.small_volume() / area);
+  dem::ShakingParameters shaking = c.shaking;
+  shaking.frequency_rpm = rpm;
+  const double drive = shaking.amplitude * shaking.omega() * shaking.omega();
+  const auto& psi = c.output.shift_percentages;
+
+  fs::create_directories(dir);
+  std::unique_ptr<FieldWriter> fields;
+  if (c.output.fields) fields = std::make_unique<FieldWriter>(dir);
+  std::ostringstream series;
+  series << "# time [sqrt(d_s/g)], sigma_s, ybar_s(psi) for psi [%] =";
+  for (double p : psi) series << " " << p;
+  series << ", P' [rho_s g], energy, min h [d_s]\ntime,sigma_s";
+  for (double p : psi) series << ",ybar_s_" << p;
+  series << ",pressure_gradient,energy,min_h\n";
+  series.precision(10);
+  double last_print = wall_now();
+  auto observe = [&](double t, const continuum::Vector& y) {
+    const auto d = continuum::diagnose(model, y, c.channel.sections, psi, drive);
+    series << t << "," << d.segregation_index;
+    for (double s : d.scaled_shift) series << "," << s;
+    series << "," << d.pressure_gradient << "," << model.energy(y) << "," << model.min_thickness(y)
+           << "\n";
+    if (fields) fields->write(model, y, t);
+    if (!quiet && wall_now() - last_print > 2.0) {
+      last_print = wall_now();
+      std::printf("  [%g rpm] t = %.4g of at most %.4g, sigma_s = %.4f\n", rpm, t,
+                  c.time.end_time, d.segregation_index);
+      std::fflush(stdout);
+    }
+  };
+
+  FrequencyResult r;
+  r.rpm = rpm;
+  try {
+    r.report = continuum::integrate(model, h, c.time, observe);
+  } catch (...) {
+    dem::write_file_atomically((dir / "time_series.csv").string(), series.str());
+    throw;
+  }
+  dem::write_file_atomically((dir / "time_series.csv").string(), series.str());
+  r.final = continuum::diagnose(model, h, c.channel.sections, psi, drive);
+  r.steady_time = r.report.steady ? r.report.time : -1;
+
+  std::ostringstream prof;
+  prof.precision(10);
+  prof << "# final state at t = " << r.report.time
+       << "; lengths in d_s, P in rho_s g d_s\ny,width,h_b,h_s,surface,interface,P\n";
+  for (unsigned int i = 0; i < model.nodes(); ++i) {
+    const double hb = h[model.index(big_layer, i)], hs = h[model.index(small_layer, i)];
+    prof << model.node_positions()[i] << "," << model.width_at_node(i) << "," << hb << "," << hs
+         << "," << hb + hs << "," << hs << "," << closures.pressure_ratio() * hb << "\n";
+  }
+  dem::write_file_atomically((dir / "profile.csv").string(), prof.str());
+  r.seconds = wall_now() - t0;
+
+  io::Json j, inv, shift;
+  for (std::size_t k = 0; k < psi.size(); ++k)
+    shift.set(io::format_number(psi[k]), r.final.scaled_shift[k]);
+  inv.set("max_volume_error_big", r.report.max_volume_error[0])
+      .set("max_volume_error_small", r.report.max_volume_error[1])
+      .set("min_thickness", r.report.min_thickness)
+      .set("max_energy_rise", r.report.max_energy_rise)
+      .set("positivity_projections", static_cast<long long>(r.report.projections))
+      .set("max_projected_fraction", r.report.max_projected_fraction);
+  j.set("status", "ok")
+      .set("frequency_rpm", rpm)
+      .set("cells", static_cast<int>(model.nodes() - 1))
+      .set("geometry", c.model.geometry)
+      .set("time", r.report.time)
+      .set("steady", r.report.steady)
+      .set("time_to_steady", r.report.steady ? r.report.time : NAN)
+      .set("segregation_index", r.final.segregation_index)
+      .set("scaled_shift", shift)
+      .set("pressure_gradient", r.final.pressure_gradient)
+      .set("scaled_pressure_gradient", r.final.scaled_gradient)
+      .set("kappa", r.final.kappa)
+      .set("steps", static_cast<long long>(r.report.steps))
+      .set("failed_steps", static_cast<long long>(r.report.failed_steps))
+      .set("newton_iterations", static_cast<long long>(r.report.newton_iterations))
+      .set("wall_seconds", r.seconds)
+      .set("invariants", inv);
+  dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+  return r;
+}
+
+} // namespace
+
+std::string continuum_parameters(const JobOptions& opt) {
+  Declared d;
+  parse(d, opt);
+  return d.file.print();
+}
+
+int run_continuum_job(const JobOptions& opt) {
+  const double t_start = wall_now();
+  auto d = std::make_unique<Declared>();
+  io::ContinuumCase& c = d->c;
+  fs::path dir;
+  try {
+    parse(*d, opt);
+    const std::string case_dir =
+        opt.case_file.empty() ? "" : fs::path(opt.case_file).parent_path().string();
+    c.prepare(case_dir);
+    dir = opt.output_dir.empty() ? fs::path(c.output.directory) : fs::path(opt.output_dir);
+    if (opt.validate_only) {
+      std::printf("%s: valid (%s, %d sections, %zu frequencies)\n",
+                  opt.case_file.empty() ? "default case" : opt.case_file.c_str(),
+                  c.model.geometry.c_str(), c.channel.sections, c.frequencies().size());
+      return 0;
+    }
+    if (fs::exists(dir) && !fs::is_empty(dir) && !opt.force)
+      throw io::ParameterError("output directory " + dir.string() +
+                               " exists and is not empty (use --force to overwrite)");
+  } catch (const io::ParameterError& e) {
+    std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
+    return 2;
+  }
+  if (opt.force) fs::remove_all(dir);
+  fs::create_directories(dir);
+  dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
+
+  const auto frequencies = c.frequencies();
+  const bool sweep = frequencies.size() > 1;
+  std::printf("Ratchet %s continuum: %s, %d sections, %d cells, %zu frequenc%s\n", kVersion,
+              c.model.geometry.c_str(), c.channel.sections,
+              c.model.cells_per_section * c.channel.sections, frequencies.size(),
+              sweep ? "ies" : "y");
+  std::vector<FrequencyResult> results;
+  try {
+    for (double rpm : frequencies) {
+      char sub[32];
+      std::snprintf(sub, sizeof sub, "N%g", rpm);
+      results.push_back(run_frequency(c, rpm, sweep ? dir / sub : dir, opt.quiet));
+      const FrequencyResult& r = results.back();
+      std::printf("  N = %6.1f rpm: sigma_s = %.4f, P' = %.4e, kappa = %.4g, %s at t = %.4g, "
+                  "%ld steps, %.3f s\n",
+                  rpm, r.final.segregation_index, r.final.pressure_gradient, r.final.kappa,
+                  r.report.steady ? "steady" : "NOT steady", r.report.time, r.report.steps,
+                  r.seconds);
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: continuum run failed: %s\n", e.what());
+    io::Json j;
+    j.set("status", "failed").set("error", e.what());
+    dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+    return 1;
+  }
+  if (sweep) {
+    std::ostringstream csv;
+    csv.precision(10);
+    csv << "frequency_rpm,sigma_s,pressure_gradient,scaled_pressure_gradient,kappa,steady,"
+           "time_to_steady,steps,wall_seconds\n";
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      const auto& r = results[k];
+      csv << r.rpm << "," << r.final.segregation_index << "," << r.final.pressure_gradient << ","
+          << r.final.scaled_gradient << "," << r.final.kappa << "," << r.report.steady << ","
+          << r.steady_time << "," << r.report.steps << "," << r.seconds << "\n";
+      if (r.final.segregation_index > results[best].final.segregation_index) best = k;
+    }
+    dem::write_file_atomically((dir / "sweep.csv").string(), csv.str());
+    io::Json j;
+    j.set("status", "ok")
+        .set("best_frequency_rpm", results[best].rpm)
+        .set("best_segregation_index", results[best].final.segregation_index)
+        .set("frequencies", static_cast<int>(results.size()))
+        .set("wall_seconds", wall_now() - t_start);
+    dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+    std::printf("best N = %g rpm (sigma_s = %.4f)\n", results[best].rpm,
+                results[best].final.segregation_index);
+  }
+  std::printf("done in %.3f s; output in %s\n", wall_now() - t_start, dir.c_str());
+  return 0;
+}
+
+} // namespace ratchet

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+#include "continuum_case.h"
+
+#include "dem_case.h"
+#include "parameter_file.h"
+#include "units.h"
+
+#include <memory>
+
+namespace ratchet::io {
+
+void ContinuumModelParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "model");
+  r.add_choice("geometry", geometry, {"homogenised", "width resolved"},
+               "homogenised: constant width, the section-averaged one; width resolved: the "
+               "channel's width W(y) (sawtooth, steps at section ends, stagger, polylines).");
+  r.add("cells per section", cells_per_section, "-", 1, 100000,
+        "Q1 elements per section (the mesh has a node at every step and kink of W).");
+}
+
+void ContinuumOutputParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "output");
+  r.add_text("directory", directory,
+             "Output folder; --output-dir overrides it. It must not exist unless --force.");
+  r.add("fields", fields, "Write h_b, h_s, surface, interface and P at every output (VTU + PVD).");
+  r.add_list("shift percentages", shift_percentages, "%", 0.01, 100,
+             "psi values of the scaled axial shift ybar_s(psi) = (L_t - y_s)/L_s.");
+}
+
+void SweepParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "sweep");
+  r.add_list("frequencies", frequencies, "rpm", 1, 1000,
+             "Run the model at each of these N and report sigma_s(N) and the best N; empty: "
+             "one run at shaking/frequency.");
+}
+
+ContinuumCase::ContinuumCase() {
+  // The default case: the paper's 60-degree channel with illustrative closures (see
+  // docs/continuum.md); the time limits suit runs to steady state.
+  grains.small_count = 5000, grains.big_count = 1825;
+  channel.sections = 5, channel.section_length = 25.115, channel.lower_width = 14;
+  closures.values.wall_force_big = 0.02, closures.values.wall_force_small = 0.012;
+  closures.values.mobility_big = 1.0, closures.values.mobility_small = 0.5;
+  closures.values.diffusion_big = closures.values.diffusion_small = 0.02;
+  closures.values.pressure_factor = 0.9;
+  time.end_time = 1e6, time.output_interval = 500, time.steady_tolerance = 1e-5;
+}
+
+void ContinuumCase::declare(ParameterRegistry& r) {
+  grains.declare(r);
+  channel.declare(r);
+  shaking.declare(r);
+  closures.declare(r);
+  model.declare(r);
+  time.declare(r);
+  output.declare(r);
+  sweep.declare(r);
+}
+
+double ContinuumCase::small_volume() const {
+  return grains.small_count * grains.mass(dem::small);
+}
+double ContinuumCase::big_volume() const {
+  return grains.big_count * grains.mass(dem::big) / grains.density_ratio;
+}
+
+std::vector<double> ContinuumCase::frequencies() const {
+  return sweep.frequencies.empty() ? std::vector<double>{shaking.frequency_rpm} : sweep.frequencies;
+}
+
+continuum::ChannelProfile ContinuumCase::profile() const {
+  auto geometry = std::make_shared<dem::ChannelGeometry>(channel);
+  continuum::ChannelProfile p;
+  p.length = geometry->length();
+  if (model.geometry == "homogenised") {
+    const double mean_width = geometry->area(0, p.length) / p.length;
+    p.width = [mean_width](double) { return mean_width; };
+    // Nodes on the section ends still, so that section means are exact.
+    for (int k = 1; k < geometry->sections(); ++k) p.breaks.push_back(k * geometry->section_length());
+  } else {
+    p.width = [geometry](double y) { return geometry->width(y); };
+    p.breaks = geometry->width_breaks();
+  }
+  return p;
+}
+
+void ContinuumCase::prepare(const std::string& case_dir) {
+  convert_lengths_to_internal_units(channel, shaking);
+  if (channel.periodic)
+    throw ParameterError("channel/periodic = true: the continuum model needs the closed channel "
+                         "(allowed: false)");
+  try {
+    channel.validate();
+    dem::ChannelGeometry check(channel);
+    closures.load(case_dir);
+    for (double n : frequencies()) closures.at_frequency(n); // range and r <= 1 at every N
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
+  if (grains.small_count + grains.big_count == 0)
+    throw ParameterError("grains/small count + grains/big count = 0: nothing to segregate "
+                         "(allowed: at least one grain)");
+  for (double n : frequencies())
+    if (n <= 0)
+      throw ParameterError("shaking/frequency = " + format_number(n) +
+                           " must be > 0 (allowed (0, 10000] rpm)");
+}
+
+} // namespace ratchet::io

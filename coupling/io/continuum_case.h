@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// All parameters of a continuum run. Grains, channel and shaking are the DEM case's own
+// sections, so one description of the experiment serves both models.
+
+#include "channel_geometry.h"
+#include "closures.h"
+#include "grain_store.h"
+#include "parameter_registry.h"
+#include "shaking.h"
+#include "time_integration.h"
+#include "two_layer_model.h"
+
+#include <string>
+#include <vector>
+
+namespace ratchet::io {
+
+struct ContinuumModelParameters {
+  std::string geometry = "homogenised"; ///< homogenised | width resolved
+  int cells_per_section = 40;
+  void declare(ParameterRegistry& r);
+};
+
+struct ContinuumOutputParameters {
+  std::string directory = "ratchet-continuum";
+  bool fields = true;                                    ///< VTU/PVD of the layer fields
+  std::vector<double> shift_percentages{2.5, 5, 10, 15}; ///< psi of ybar_s(psi) [%]
+  void declare(ParameterRegistry& r);
+};
+
+struct SweepParameters {
+  std::vector<double> frequencies; ///< [rpm]; empty: one run at shaking/frequency
+  void declare(ParameterRegistry& r);
+};
+
+struct ContinuumCase {
+  dem::SpeciesParameters grains;
+  dem::ChannelParameters channel;
+  dem::ShakingParameters shaking;
+  continuum::ClosureParameters closures;
+  ContinuumModelParameters model;
+  continuum::TimeParameters time;
+  ContinuumOutputParameters output;
+  SweepParameters sweep;
+
+  ContinuumCase();
+  void declare(ParameterRegistry& r);
+  /// Lengths to d_s, the closure table read (relative to `case_dir`), cross-parameter checks.
+  /// Throws ParameterError naming parameter, value and allowed range.
+  void prepare(const std::string& case_dir);
+
+  /// The channel as the model sees it, for the selected geometry variant.
+  continuum::ChannelProfile profile() const;
+  /// Solid volume of each species (grain counts times grain volume).
+  double small_volume() const;
+  double big_volume() const;
+  /// The frequencies to run: the sweep list, or shaking/frequency alone.
+  std::vector<double> frequencies() const;
+};
+
+} // namespace ratchet::io
