@@ -2,8 +2,7 @@
 #pragma once
 // Adaptive implicit time stepping of the two-layer model with SUNDIALS ARKode (through deal.II
 // 9.4's wrapper): an ESDIRK method with Newton; each Newton system (I - gamma J) x = b is solved
-// by GMRES preconditioned with a sparse LU of the assembled I - gamma J (exact Jacobian, so
-// GMRES converges in one or two iterations).
+// with a sparse LU of the assembled I - gamma J (exact Jacobian, refreshed when ARKode asks).
 
 #include "parameter_registry.h"
 #include "two_layer_model.h"

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/numerics/data_out.h>
 #include <filesystem>
 #include <fstream>
@@ -219,6 +220,9 @@ int run_continuum_job(const JobOptions& opt) {
     std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
     return 2;
   }
+  // A few hundred unknowns in 1D: deal.II's thread pool for vector operations costs more than
+  // it gives (measured: about a fifth of the run time spent in TBB and sched_yield).
+  dealii::MultithreadInfo::set_thread_limit(1);
   if (opt.force) fs::remove_all(dir);
   fs::create_directories(dir);
   dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
