@@ -33,8 +33,10 @@ void TimeParameters::declare(ParameterRegistry& r) {
   r.add("initial step", initial_step, "sqrt(d_s/g)", 1e-12, 1e6, "First time step tried.");
   r.add("max steps", max_steps, "-", 1, 2000000000, "Step limit over the whole run.");
   r.add("steady tolerance", steady_tolerance, "-", 0, 1,
-        "Stop once max|dh/dt| L/H0 and the change of sigma_s per output interval are both "
-        "below this; 0 runs to the end time.");
+        "Stop once the largest change of h over one output interval (relative to the mean "
+        "total thickness H0) and the change of sigma_s over it are both below this; 0 runs "
+        "to the end time. (Not the residual |dh/dt|: it amplifies the solver's O(tolerance) "
+        "error by the stiffness, about 1/dy^2, and then never settles.)");
 }
 
 IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameters& p,
@@ -120,7 +122,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
 
   double previous_energy = model.energy(h), previous_sigma = model.segregation_index(h);
   report.min_thickness = model.min_thickness(h);
-  Vector dhdt;
+  Vector dhdt, previous_state = h;
   bool stop = false;
   ode.output_step = [&](double t, const Vector& y, unsigned int) {
     for (Layer l : {big_layer, small_layer}) {
@@ -132,12 +134,15 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     report.max_energy_rise = std::max(report.max_energy_rise, E - previous_energy);
     previous_energy = E;
     if (observer) observer(t, y);
+    model.rhs(y, dhdt);
+    report.residual = dhdt.linfty_norm() * model.length() / scale;
     if (p.steady_tolerance > 0 && t > 0) {
-      model.rhs(y, dhdt);
-      const double rate = dhdt.linfty_norm() * model.length() / scale;
+      previous_state -= y;
+      const double change = previous_state.linfty_norm() / scale;
       const double sigma = model.segregation_index(y);
-      stop = rate < p.steady_tolerance && std::abs(sigma - previous_sigma) < p.steady_tolerance;
+      stop = change < p.steady_tolerance && std::abs(sigma - previous_sigma) < p.steady_tolerance;
       previous_sigma = sigma;
+      previous_state = y;
     }
   };
 

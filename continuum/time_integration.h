@@ -19,8 +19,8 @@ struct TimeParameters {
   double absolute_tolerance = 1e-9; ///< [d_s]
   double initial_step = 1e-2;
   int max_steps = 1000000; ///< over the whole run
-  /// Steady-state stop: |dh/dt|_inf * L / H0 and the change of sigma_s over one output
-  /// interval both below this (0 = run to the end time).
+  /// Steady-state stop: the largest change of h over one output interval / H0 and the
+  /// change of sigma_s over it both below this (0 = run to the end time).
   double steady_tolerance = 0;
 
   void declare(ParameterRegistry& r);
@@ -33,6 +33,7 @@ struct IntegrationReport {
   double max_volume_error[2] = {0, 0}; ///< relative, over all outputs
   double min_thickness = 0;            ///< over all outputs
   double max_energy_rise = 0;          ///< largest E(t_k) - E(t_{k-1}) > 0 between outputs
+  double residual = 0;                 ///< |dh/dt|_inf L / H0 at the last output
   long projections = 0;                ///< accepted steps whose negative part was removed
   double max_projected_fraction = 0;   ///< largest mass moved by one projection / volume
 };

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Steady states of the two-layer model with remixing off, against closed forms
 // (../shared/reference/continuum-model.md, section 3.4): the discrete lake at rest stays put,
-// and the time-dependent solver converges to the single-layer wedge at the observed order.
+// and the time-dependent solver converges to the single-layer wedge and to the two-layer
+// three-zone state at the observed order.
 #include "time_integration.h"
 #include "two_layer_model.h"
 
 #include <cmath>
+#include <functional>
+#include <vector>
 #include <gtest/gtest.h>
 
 using namespace ratchet::continuum;
@@ -55,15 +58,27 @@ TEST(ContinuumSteadyState, LakeAtRestInTheCoexistenceZoneStaysPut) {
   EXPECT_LE(report.max_energy_rise, 1e-12 * std::abs(model.energy(h0))); // round-off of the sum
 }
 
+// Why second order for these piecewise-linear steady states: on every wet edge the discrete
+// steady state has equal potentials at both ends, and the potentials are linear in h and y, so
+// the nodal values are exactly those of a piecewise-linear profile of the same form. Only the
+// cells holding a kink or a contact line differ, by O(dy) over a length O(dy), and the
+// multipliers that fix the volumes shift by O(dy^2): the L1 error is O(dy^2). Where the kinks
+// fall inside their cells changes the constant from mesh to mesh, so the test asserts the
+// order over the whole range (>= 1.8) and at least first order on every halving.
+static void expect_second_order(const std::vector<double>& errors) {
+  for (std::size_t k = 1; k < errors.size(); ++k)
+    EXPECT_GT(errors[k - 1] / errors[k], 2.0) << "halving " << k;
+  const double order = std::log2(errors.front() / errors.back()) / (errors.size() - 1);
+  std::printf("observed order over the range: %.2f\n", order);
+  EXPECT_GT(order, 1.8);
+}
+
 // Single layer, D = 0: the steady state is the wedge h = (f/Kg)(y - y_c)^+ with
-// y_c = L - sqrt(2 V Kg / f). Started flat, the solver must reach it; the L1 error of the
-// nodal profile falls at first order in the mesh size (the contact line sits inside a cell,
-// where Q1 with lumped mass is first-order accurate), so halving the cells must cut the error
-// by at least 2^0.8.
-TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtFirstOrder) {
+// y_c = L - sqrt(2 V Kg / f). Started flat, the solver must reach it at second order.
+TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtSecondOrder) {
   const double L = 20, f = 0.1, H0 = 0.5, V = H0 * L;
   const double yc = L - std::sqrt(2 * V / f);
-  double previous = 0;
+  std::vector<double> errors;
   for (unsigned int cells : {40u, 80u, 160u}) {
     TwoLayerModel model(L, cells, closures(0.0, f, 0.5));
     Vector h = model.make_state(0.0, H0);
@@ -85,9 +100,107 @@ TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtFirstOrder) {
     error /= V;
     std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
                 report.steps, report.time);
-    if (previous > 0) {
-      EXPECT_GT(previous / error, std::pow(2.0, 0.8)) << cells << " cells";
-    }
-    previous = error;
+    errors.push_back(error);
   }
+  expect_second_order(errors);
+}
+
+namespace {
+
+/// The KKT state of section 3.4 (K g = 1, D = 0) for heads a = f_s y + l_s, b = f_b y + l_b:
+/// zone S (a >= b): h_s = a+; zone C (r b < a < b): h_s = (a - r b)/(1 - r),
+/// h_b = (b - a)/(1 - r); zone B (a <= r b): h_b = b+.
+struct ThreeZoneState {
+  double fb, fs, r, ls = 0, lb = 0;
+  void at(double y, double& hs, double& hb) const {
+    const double a = fs * y + ls, b = fb * y + lb;
+    if (a >= b)
+      hs = std::max(a, 0.0), hb = 0;
+    else if (a > r * b)
+      hs = (a - r * b) / (1 - r), hb = (b - a) / (1 - r);
+    else
+      hs = 0, hb = std::max(b, 0.0);
+  }
+  /// Volumes by the midpoint rule on 1e5 points (error ~1e-10 of the volume at the kinks).
+  void volumes(double L, double& vs, double& vb) const {
+    const int n = 100000;
+    vs = vb = 0;
+    for (int k = 0; k < n; ++k) {
+      double hs, hb;
+      at((k + 0.5) * L / n, hs, hb);
+      vs += hs * L / n, vb += hb * L / n;
+    }
+  }
+  /// The multipliers for given volumes: nested bisection (each volume grows with its own
+  /// multiplier).
+  void fit(double L, double Vs, double Vb) {
+    auto bisect = [](double lo, double hi, const std::function<bool(double)>& too_small) {
+      for (int k = 0; k < 60; ++k) (too_small(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+      return 0.5 * (lo + hi);
+    };
+    auto fit_small = [&] {
+      ls = bisect(-10, 10, [&](double l) {
+        ls = l;
+        double vs, vb;
+        volumes(L, vs, vb);
+        return vs < Vs;
+      });
+    };
+    lb = bisect(-10, 10, [&](double l) {
+      lb = l;
+      fit_small();
+      double vs, vb;
+      volumes(L, vs, vb);
+      return vb < Vb;
+    });
+    fit_small();
+  }
+};
+
+} // namespace
+
+// Two layers, D = 0, r = 0.7, f_b = 0.08 > f_s / r: the steady state has a small-only zone on
+// the left, a coexistence zone with a sloping interface, and a big-only zone on the right
+// (edges at y = 16.95 and 24.19 of L = 30). Started from flat layers the solver must reach it.
+// The profile is piecewise linear: second order, as for the wedge.
+TEST(ContinuumSteadyState, TwoLayersConvergeToTheThreeZoneState) {
+  const double L = 30, H0 = 0.5;
+  ThreeZoneState exact{0.08, 0.02, 0.7};
+  exact.fit(L, H0 * L, H0 * L);
+  const double y1 = (exact.ls - exact.lb) / (exact.fb - exact.fs);
+  const double y2 = (exact.ls - exact.r * exact.lb) / (exact.r * exact.fb - exact.fs);
+  ASSERT_GT(y1, 1.0);
+  ASSERT_LT(y2, L - 1.0);
+  ASSERT_LT(y1, y2); // all three zones inside the channel
+  std::vector<double> errors;
+  for (unsigned int cells : {30u, 60u, 120u}) {
+    TwoLayerModel model(L, cells, closures(exact.fb, exact.fs, exact.r));
+    Vector h = model.make_state(H0, H0);
+    TimeParameters time;
+    time.end_time = 1e6, time.output_interval = 500, time.steady_tolerance = 1e-6;
+    time.relative_tolerance = 1e-7, time.absolute_tolerance = 1e-10;
+    const auto report = integrate(model, h, time);
+    EXPECT_TRUE(report.steady) << cells << " cells";
+    EXPECT_LT(report.max_volume_error[0], 1e-12);
+    EXPECT_LT(report.max_volume_error[1], 1e-12);
+    EXPECT_GE(report.min_thickness, -1e-14);
+    // The semi-discrete energy decays exactly; the integrated one may rise by what the time
+    // error allows: dE = sum mu M dh with |dh| <= rtol |h|, so at most rtol |E|.
+    EXPECT_LE(report.max_energy_rise, time.relative_tolerance * std::abs(model.energy(h)));
+    double error = 0;
+    const double dy = L / cells;
+    for (unsigned int i = 0; i < model.nodes(); ++i) {
+      const double y = model.node_positions()[i], w = (i == 0 || i + 1 == model.nodes()) ? 0.5 : 1;
+      double hs, hb;
+      exact.at(y, hs, hb);
+      error += w * dy *
+               (std::abs(h[model.index(small_layer, i)] - hs) +
+                std::abs(h[model.index(big_layer, i)] - hb));
+    }
+    error /= 2 * H0 * L;
+    std::printf("cells %u: relative L1 error %.3e (%ld steps, %ld failed, t = %.3g)\n", cells,
+                error, report.steps, report.failed_steps, report.time);
+    errors.push_back(error);
+  }
+  expect_second_order(errors);
 }
