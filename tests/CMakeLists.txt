@@ -39,6 +39,6 @@ set_tests_properties(cli/unknown_option PROPERTIES WILL_FAIL TRUE)
 add_executable(dem_benchmark benchmarks/dem_benchmark.cc)
 target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
 
-add_executable(continuum_tests continuum/test_steady_states.cc)
+add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc)
 target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
 gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)
