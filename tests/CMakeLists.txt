@@ -18,7 +18,7 @@ gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS dem ENVIRONMENT OMP_NUM_THREADS=1)
 
 add_executable(coupling_tests coupling/test_bad_input.cc coupling/test_hdf5_output.cc
-                              coupling/test_length_unit.cc)
+                              coupling/test_length_unit.cc coupling/test_continuum_job.cc)
 target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupling)
 
@@ -39,6 +39,7 @@ set_tests_properties(cli/unknown_option PROPERTIES WILL_FAIL TRUE)
 add_executable(dem_benchmark benchmarks/dem_benchmark.cc)
 target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
 
-add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc)
+add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc
+                               continuum/test_closures_and_channel.cc)
 target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
 gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)
