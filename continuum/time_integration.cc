@@ -53,15 +53,13 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   IntegrationReport report;
   const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
   const double scale = std::max(1e-300, (volume0[0] + volume0[1]) / model.length());
-  // Positivity guard: a Newton iterate more negative than the absolute tolerance means the step
-  // is too long for the accuracy asked, so it is a recoverable failure and ARKode retries the
-  // step shorter. (Round-off as the limit, tried first, made the step size collapse at loose
-  // tolerances: 160 cells at rtol 1e-4 stopped at t = 195.)
-  const double negative_limit = -p.absolute_tolerance;
-  // An accepted ESDIRK step is a combination of stages and may dip below zero by about the
-  // error tolerance near a contact line; the next step's explicit first stage would then fail
-  // without recovery. Each layer's negative part is removed and taken, in proportion, from its
-  // positive nodes: mass stays exact, h >= 0, and the change is of the size of the error.
+  // Positivity. No guard on the Newton iterates: ARKode can retry a step only when a failure
+  // comes from inside the nonlinear solve; a failing first (explicit) stage is fatal, and
+  // deal.II 9.4 then calls ARKode again and again at the same time (seen with D = 1e-2).
+  // Instead, an accepted step (a combination of stages, which may dip below zero by about the
+  // tolerance near a contact line) has each layer's negative part removed and taken, in
+  // proportion, from its positive nodes: mass stays exact, h >= 0, and the change is of the
+  // size of the error.
   std::function<void(Vector&)> projection = [&](Vector& y) {
     for (Layer l : {big_layer, small_layer}) {
       const double moved = model.project_to_nonnegative(y, l);
@@ -75,7 +73,8 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   accepted_step_projection = &projection;
 
   ode.implicit_function = [&](double, const Vector& y, Vector& f) -> int {
-    if (model.min_thickness(y) < negative_limit) return 1;
+    for (double v : y)
+      if (!std::isfinite(v)) return -1; // fatal: reported by the stall check below
     model.rhs(y, f);
     return 0;
   };
@@ -124,7 +123,16 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   report.min_thickness = model.min_thickness(h);
   Vector dhdt, previous_state = h;
   bool stop = false;
+  double last_output = -1;
   ode.output_step = [&](double t, const Vector& y, unsigned int) {
+    // deal.II 9.4 ignores ARKode's return flags in release builds and retries forever: a
+    // call that does not advance the time is the only sign of a failure.
+    if (t <= last_output) {
+      accepted_step_projection = nullptr;
+      throw std::runtime_error("continuum: ARKode could not advance past t = " +
+                               std::to_string(t) + " (step size collapsed or non-finite state)");
+    }
+    last_output = t;
     for (Layer l : {big_layer, small_layer}) {
       const double err = std::abs(model.volume(y, l) - volume0[l]) / std::max(volume0[l], 1e-300);
       report.max_volume_error[l] = std::max(report.max_volume_error[l], err);
@@ -151,21 +159,13 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   while (t < p.end_time * (1 - 1e-14) && !stop) {
     const double next = std::min(p.end_time, t + p.output_interval);
     ode.solve_ode_incrementally(h, next);
-    // deal.II 9.4 checks ARKode's return flag only in debug builds: check the time reached.
-    double reached = 0;
-    ARKStepGetCurrentTime(ode.get_arkode_memory(), &reached);
-    if (reached < next - 1e-12 * std::max(1.0, next)) {
-      accepted_step_projection = nullptr;
-      throw std::runtime_error("continuum: ARKode could not advance past t = " +
-                               std::to_string(reached) + " (target " + std::to_string(next) +
-                               "): the step size collapsed");
-    }
     t = next;
   }
   accepted_step_projection = nullptr;
   void* mem = ode.get_arkode_memory();
   ARKStepGetNumSteps(mem, &report.steps);
   ARKStepGetNumErrTestFails(mem, &report.failed_steps);
+  ARKStepGetNumNonlinSolvConvFails(mem, &report.newton_failures);
   ARKStepGetNumNonlinSolvIters(mem, &report.newton_iterations);
   report.time = t;
   report.steady = stop;

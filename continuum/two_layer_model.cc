@@ -14,11 +14,28 @@
 namespace ratchet::continuum {
 
 namespace {
-double positive(double v) {
-  return v > 0 ? v : 0;
-}
-double negative(double v) {
-  return v < 0 ? -v : 0;
+/// The upwind weights of an edge with potential difference xi = mu_i - mu_j:
+/// F = m k [upwind_i(xi) h_i - upwind_j(xi) h_j]. Exact upwinding (xi^+, xi^-) outside
+/// |xi| < w; inside, |xi| is replaced by the C1 cubic a = 2 xi^2/w - |xi|^3/w^2 (a(0) = 0,
+/// a(w) = w, a'(w) = 1), so the flux stays zero at xi = 0 (well balanced) and conservative.
+/// Why: with the kinked exact switch Newton stalled where xi sits at the solver's noise level
+/// and flips sign (the coexistence zone at steady state): 3,467 failed Newton solves in 5,487
+/// steps, and the step size could not grow. With w = 1e-4 K d_s: 3 failures, 1,333 steps to
+/// t = 1e6 instead of 45,967, and the steady-state errors of the tests unchanged to 4 digits.
+/// The price: where a dry node's potential lies less than w above its wet neighbour's, an
+/// O(w) leak; the accepted-step projection keeps h >= 0.
+struct UpwindWeights {
+  double i, j;   ///< weights of h_i and h_j
+  double di, dj; ///< their derivatives in xi
+};
+UpwindWeights upwind(double xi, double w) {
+  const double s = std::abs(xi);
+  double a = s, da = xi > 0 ? 1 : -1;
+  if (s < w) {
+    a = 2 * s * s / w - s * s * s / (w * w);
+    da = (xi > 0 ? 1 : -1) * (4 * s / w - 3 * s * s / (w * w));
+  }
+  return {0.5 * (xi + a), 0.5 * (a - xi), 0.5 * (1 + da), 0.5 * (da - 1)};
 }
 } // namespace
 
@@ -72,7 +89,8 @@ std::vector<double> cell_sizes(const ChannelProfile& p, unsigned int cells) {
 
 TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
                              const ClosureValues& closures)
-    : length_(profile.length), c_(closures), fe_(1), dofs_(mesh_) {
+    : length_(profile.length), c_(closures), fe_(1), dofs_(mesh_),
+      upwind_width_(kUpwindWidth * closures.earth_pressure) {
   if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
   const std::vector<std::vector<double>> sizes{cell_sizes(profile, cells)};
   dealii::GridGenerator::subdivided_hyper_rectangle(mesh_, sizes, dealii::Point<1>(0.0),
@@ -165,9 +183,8 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
     // Potentials once per node (each node has two edges).
     for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
     for (const Edge& e : edges_) {
-      const double xi = mu_[e.i] - mu_[e.j];
-      const double flux =
-          m * e.k * (positive(xi) * h[index(l, e.i)] - negative(xi) * h[index(l, e.j)]);
+      const UpwindWeights u = upwind(mu_[e.i] - mu_[e.j], upwind_width_);
+      const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
       dhdt[index(l, e.j)] += flux / lumped_mass_[e.j];
     }
@@ -185,14 +202,13 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
     for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
     for (const Edge& e : edges_) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
-      const double xi = mu_[e.i] - mu_[e.j];
-      // Upwind thickness; at xi = 0 (rest) the mean, a continuous choice for Newton.
-      const double up = xi > 0 ? hi : xi < 0 ? hj : 0.5 * (hi + hj);
+      const UpwindWeights u = upwind(mu_[e.i] - mu_[e.j], upwind_width_);
+      const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
       const double a = m * e.k;
       // dF/du for u = h_l,i  h_l,j  h_o,i  h_o,j.
       const unsigned int cols[4] = {index(l, e.i), index(l, e.j), index(o, e.i), index(o, e.j)};
-      const double dF[4] = {a * (up * potential_slope(h, l, e.i) + positive(xi)),
-                            a * (-up * potential_slope(h, l, e.j) - negative(xi)), a * up * cross,
+      const double dF[4] = {a * (up * potential_slope(h, l, e.i) + u.i),
+                            a * (-up * potential_slope(h, l, e.j) - u.j), a * up * cross,
                             -a * up * cross};
       for (int c = 0; c < 4; ++c) {
         jacobian_.add(index(l, e.i), cols[c], -dF[c] / lumped_mass_[e.i]);

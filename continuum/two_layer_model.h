@@ -81,6 +81,8 @@ public:
 
   /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0).
   static constexpr double kLogFloor = 1e-12;
+  /// Potential difference, in units of K g d_s, below which the upwind switch is smoothed.
+  static constexpr double kUpwindWidth = 1e-4;
 
 private:
   struct Edge {
@@ -101,6 +103,7 @@ private:
   std::vector<double> y_, lumped_mass_, node_width_;
   std::vector<Edge> edges_;
   mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
+  double upwind_width_;            ///< |xi| below which the upwind switch is smoothed
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> jacobian_;
 };

@@ -101,8 +101,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   const continuum::ChannelProfile profile = c.profile();
   const unsigned int cells = static_cast<unsigned int>(c.model.cells_per_section * c.channel.sections);
   continuum::TwoLayerModel model(profile, cells, closures);
-  const double area = profile.area();
-  continuum::Vector h = model.make_state(c.big_volume() / area, c.small_volume() / area);
+  continuum::Vector h = c.initial_state(model);
   dem::ShakingParameters shaking = c.shaking;
   shaking.frequency_rpm = rpm;
   const double drive = shaking.amplitude * shaking.omega() * shaking.omega();

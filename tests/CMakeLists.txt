@@ -26,7 +26,12 @@ gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupl
 file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.prm)
 foreach(case_file ${case_files})
   file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR}/cases ${case_file})
-  add_test(NAME case_valid/${name} COMMAND ratchet dem ${case_file} --validate)
+  # Cases under cases/continuum/ are continuum cases; all others are DEM cases.
+  set(model dem)
+  if(name MATCHES "^continuum/")
+    set(model continuum)
+  endif()
+  add_test(NAME case_valid/${name} COMMAND ratchet ${model} ${case_file} --validate)
   set_tests_properties(case_valid/${name} PROPERTIES LABELS cases)
 endforeach()
 # The executable's own contract: help, version, and exit code 2 on a usage error.
@@ -40,6 +45,9 @@ add_executable(dem_benchmark benchmarks/dem_benchmark.cc)
 target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
 
 add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc
-                               continuum/test_closures_and_channel.cc)
+                               continuum/test_closures_and_channel.cc continuum/test_stress.cc)
 target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
 gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)
+add_executable(continuum_benchmark benchmarks/continuum_benchmark.cc)
+target_link_libraries(continuum_benchmark PRIVATE ratchet_io)
+target_compile_definitions(continuum_benchmark PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

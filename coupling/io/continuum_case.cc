@@ -16,6 +16,10 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "channel's width W(y) (sawtooth, steps at section ends, stagger, polylines).");
   r.add("cells per section", cells_per_section, "-", 1, 100000,
         "Q1 elements per section (the mesh has a node at every step and kink of W).");
+  r.add_choice("initial layers", initial_layers, {"flat", "left half", "jump"},
+               "Layers at t = 0, both of uniform composition: flat: uniform thickness; left "
+               "half: all grains in y < L_t/2, the right half dry; jump: thickness 1.5 H on the "
+               "left half and 0.5 H on the right (stress cases).");
 }
 
 void ContinuumOutputParameters::declare(ParameterRegistry& r) {
@@ -62,6 +66,25 @@ double ContinuumCase::small_volume() const {
 }
 double ContinuumCase::big_volume() const {
   return grains.big_count * grains.mass(dem::big) / grains.density_ratio;
+}
+
+continuum::Vector ContinuumCase::initial_state(const continuum::TwoLayerModel& m) const {
+  continuum::Vector h(2 * m.nodes());
+  const double L = m.length();
+  for (unsigned int i = 0; i < m.nodes(); ++i) {
+    const double y = m.node_positions()[i];
+    double shape = 1;
+    if (model.initial_layers == "left half") shape = y < 0.5 * L ? 1 : 0;
+    if (model.initial_layers == "jump") shape = y < 0.5 * L ? 1.5 : 0.5;
+    h[m.index(continuum::big_layer, i)] = h[m.index(continuum::small_layer, i)] = shape;
+  }
+  // Scale each layer to its volume (exact in the model's own quadrature).
+  const double volume[2] = {big_volume(), small_volume()};
+  for (continuum::Layer l : {continuum::big_layer, continuum::small_layer}) {
+    const double v = m.volume(h, l);
+    for (unsigned int i = 0; i < m.nodes(); ++i) h[m.index(l, i)] *= volume[l] / v;
+  }
+  return h;
 }
 
 std::vector<double> ContinuumCase::frequencies() const {

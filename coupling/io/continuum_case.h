@@ -19,6 +19,7 @@ namespace ratchet::io {
 struct ContinuumModelParameters {
   std::string geometry = "homogenised"; ///< homogenised | width resolved
   int cells_per_section = 40;
+  std::string initial_layers = "flat"; ///< flat | left half | jump
   void declare(ParameterRegistry& r);
 };
 
@@ -52,6 +53,8 @@ struct ContinuumCase {
 
   /// The channel as the model sees it, for the selected geometry variant.
   continuum::ChannelProfile profile() const;
+  /// The initial layers on the model's nodes (both volumes exact).
+  continuum::Vector initial_state(const continuum::TwoLayerModel& model) const;
   /// Solid volume of each species (grain counts times grain volume).
   double small_volume() const;
   double big_volume() const;

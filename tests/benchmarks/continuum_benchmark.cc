@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+// Run time against error of the continuum model (a benchmark, not a test): the reference
+// case (cases/continuum/alpha60.prm, 105 rpm, to steady state) over mesh sizes and solver
+// tolerances, against a very fine reference solution. Prints the table, writes it as CSV for
+// plot_continuum_benchmark.py, names the cheapest setting whose sigma_s error is below 1e-3,
+// and fits the cost exponent in the number of cells at fixed tolerance.
+//
+// Usage: continuum_benchmark [CASE.prm] [out.csv]
+#include "continuum_case.h"
+#include "parameter_file.h"
+#include "time_integration.h"
+#include "two_layer_model.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deal.II/base/multithread_info.h>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+using namespace ratchet;
+using continuum::big_layer;
+using continuum::small_layer;
+
+namespace {
+
+struct Result {
+  unsigned int cells = 0;
+  double rtol = 0, seconds = 0, sigma = 0, sigma_error = 0, profile_error = 0, t_steady = 0;
+  long steps = 0;
+  bool steady = false;
+  continuum::Vector h;
+  std::vector<double> y;
+};
+
+Result solve(const io::ContinuumCase& c, unsigned int cells, double rtol) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto profile = c.profile();
+  continuum::TwoLayerModel model(profile, cells, c.closures.at_frequency(c.shaking.frequency_rpm));
+  const double area = profile.area();
+  Result r;
+  r.h = model.make_state(c.big_volume() / area, c.small_volume() / area);
+  continuum::TimeParameters time = c.time;
+  time.relative_tolerance = rtol, time.absolute_tolerance = 1e-3 * rtol;
+  time.steady_tolerance = 10 * rtol; // stop when the state changes by less than the error
+  const auto report = continuum::integrate(model, r.h, time);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cells = cells, r.rtol = rtol, r.steps = report.steps, r.steady = report.steady;
+  r.t_steady = report.time;
+  r.sigma = model.segregation_index(r.h);
+  r.y = model.node_positions();
+  return r;
+}
+
+/// Relative L1 distance of both layers to the reference, sampled at the coarse nodes (the
+/// reference mesh contains every coarse node: cells are powers of two times 25).
+double profile_error(const Result& a, const Result& ref) {
+  const unsigned int n = a.y.size(), nr = ref.y.size(), stride = (nr - 1) / (n - 1);
+  double e = 0, v = 0;
+  for (unsigned int i = 0; i < n; ++i) {
+    const double w = (i == 0 || i + 1 == n) ? 0.5 : 1.0;
+    for (int l = 0; l < 2; ++l) {
+      const double x = a.h[l * n + i], xr = ref.h[l * nr + i * stride];
+      e += w * std::abs(x - xr), v += w * std::abs(xr);
+    }
+  }
+  return e / v;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  dealii::MultithreadInfo::set_thread_limit(1);
+  const std::string case_file = argc > 1 ? argv[1] : RATCHET_SOURCE_DIR "/cases/continuum/alpha60.prm";
+  const std::string csv_path = argc > 2 ? argv[2] : "continuum_benchmark.csv";
+  io::ParameterFile file;
+  io::ContinuumCase c;
+  c.declare(file);
+  file.parse_file(case_file);
+  c.prepare(std::filesystem::path(case_file).parent_path().string());
+  // The reference case has 5 sections; cells per section follow from the totals below.
+  const std::vector<unsigned int> meshes{25, 50, 100, 200, 400, 800, 1600, 3200};
+  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
+  std::printf("== reference: 6400 cells, rtol 1e-9 ... ");
+  std::fflush(stdout);
+  const Result ref = solve(c, 6400, 1e-9);
+  std::printf("sigma_s = %.8f, %.1f s, %ld steps, steady %d at t = %.4g\n", ref.sigma,
+              ref.seconds, ref.steps, ref.steady, ref.t_steady);
+  std::vector<Result> results;
+  std::printf("%6s %7s %10s %10s %10s %8s %7s %10s\n", "cells", "rtol", "sigma_s", "sigma err",
+              "h L1 err", "steps", "steady", "wall s");
+  for (unsigned int cells : meshes)
+    for (double rtol : tolerances) {
+      if (cells >= 1600 && rtol < 1e-7) continue; // slow and not informative
+      Result r = solve(c, cells, rtol);
+      r.sigma_error = std::abs(r.sigma - ref.sigma);
+      r.profile_error = profile_error(r, ref);
+      std::printf("%6u %7.0e %10.6f %10.2e %10.2e %8ld %7d %10.4f\n", cells, rtol, r.sigma,
+                  r.sigma_error, r.profile_error, r.steps, r.steady, r.seconds);
+      std::fflush(stdout);
+      results.push_back(std::move(r));
+    }
+  const Result* best = nullptr;
+  for (const auto& r : results)
+    if (r.steady && r.sigma_error < 1e-3 && (!best || r.seconds < best->seconds)) best = &r;
+  std::ofstream csv(csv_path);
+  csv << "cells,rtol,sigma_s,sigma_error,profile_error,steps,steady,wall_seconds,ratio_to_best\n";
+  for (const auto& r : results)
+    csv << r.cells << "," << r.rtol << "," << r.sigma << "," << r.sigma_error << ","
+        << r.profile_error << "," << r.steps << "," << r.steady << "," << r.seconds << ","
+        << (best ? r.seconds / best->seconds : 0) << "\n";
+  if (best)
+    std::printf("cheapest setting with sigma_s error < 1e-3: %u cells (%u per section), rtol %.0e: "
+                "error %.2e, %.4f s\n",
+                best->cells, best->cells / c.channel.sections, best->rtol, best->sigma_error,
+                best->seconds);
+  // Cost exponent in the number of cells at fixed tolerance: least squares of log t on log n.
+  for (double rtol : {1e-5, 1e-7}) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const auto& r : results)
+      if (r.rtol == rtol) {
+        const double x = std::log(r.cells), y = std::log(r.seconds);
+        sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+      }
+    if (n > 1)
+      std::printf("rtol %.0e: wall time ~ cells^%.2f over %d meshes\n", rtol,
+                  (n * sxy - sx * sy) / (n * sxx - sx * sx), n);
+  }
+  std::printf("table written to %s\n", csv_path.c_str());
+  return 0;
+}

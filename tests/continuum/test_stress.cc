@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// The fast subset of the stress grid (the full grid: tests/stress/continuum_stress.py and
+// docs/continuum.md): hard cases must finish with the invariants intact or stop with a clear
+// message; never NaN, never a negative thickness, never silent garbage.
+#include "time_integration.h"
+#include "two_layer_model.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <stdexcept>
+#include <string>
+
+using namespace ratchet::continuum;
+
+namespace {
+
+constexpr double kLength = 30, kH0 = 1; // hydrostatic push scale K g H0 / L = 1/30
+
+struct StressCase {
+  double push = 1;      ///< f_s in units of K g H0 / L (f_b = 2 f_s)
+  double diffusion = 0; ///< D_b = D_s
+  double r = 0.5;
+  unsigned int cells = 60;
+  bool left_half = false, no_big = false;
+  double end_time = 2e4, output_interval = 500;
+};
+
+/// Runs the case; returns "" when it finished with every invariant intact, else the reason.
+std::string run(const StressCase& s) {
+  ClosureValues c;
+  c.wall_force_small = s.push * kH0 / kLength, c.wall_force_big = 2 * c.wall_force_small;
+  c.mobility_big = c.mobility_small = 1;
+  c.diffusion_big = c.diffusion_small = s.diffusion;
+  c.pressure_factor = s.r;
+  TwoLayerModel model(kLength, s.cells, c);
+  Vector h(2 * model.nodes());
+  for (unsigned int i = 0; i < model.nodes(); ++i) {
+    const double shape = s.left_half ? (model.node_positions()[i] < 0.5 * kLength ? 2.0 : 0.0) : 1;
+    h[model.index(big_layer, i)] = s.no_big ? 0 : 0.5 * kH0 * shape;
+    h[model.index(small_layer, i)] = (s.no_big ? 1.0 : 0.5) * kH0 * shape;
+  }
+  TimeParameters time;
+  time.end_time = s.end_time, time.output_interval = s.output_interval;
+  time.relative_tolerance = 1e-6, time.absolute_tolerance = 1e-9;
+  IntegrationReport report;
+  try {
+    report = integrate(model, h, time);
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    // A stop is acceptable only with a clear message from the integrator.
+    return what.rfind("continuum:", 0) == 0 ? "" : "unclear failure: " + what;
+  }
+  for (double v : h)
+    if (!std::isfinite(v)) return "non-finite thickness";
+  if (report.min_thickness < -1e-14) return "negative thickness " + std::to_string(report.min_thickness);
+  for (int l = 0; l < 2; ++l)
+    if (report.max_volume_error[l] > 1e-12)
+      return "volume error " + std::to_string(report.max_volume_error[l]);
+  // Energy: the time error bound of the steady-state tests, rtol |E|.
+  if (report.max_energy_rise > time.relative_tolerance * std::abs(model.energy(h)) + 1e-300)
+    return "energy rose by " + std::to_string(report.max_energy_rise);
+  return "";
+}
+
+} // namespace
+
+TEST(ContinuumStress, WallPushOneHundredTimesTheHydrostaticScale) {
+  StressCase s;
+  s.push = 100;
+  EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, VeryLargeDiffusion) {
+  StressCase s;
+  s.diffusion = 1e3;
+  EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, PressureRatioAtTheEdgeOfWellPosedness) {
+  StressCase s;
+  s.r = 0.999;
+  EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, DryHalfAndJumpAtStart) {
+  StressCase s;
+  s.left_half = true, s.push = 10;
+  EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, AnEmptyLayer) {
+  StressCase s;
+  s.no_big = true;
+  EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, CoarsestMeshAndVeryLongTimes) {
+  StressCase s;
+  // Largest step = output interval = 1e6. With 1e8, one output after a repeated error-test
+  // failure showed the energy 0.14 above its steady value (caught by the energy check).
+  s.cells = 10, s.end_time = 1e9, s.output_interval = 1e6;
+  EXPECT_EQ(run(s), "");
+}
