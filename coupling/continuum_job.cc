@@ -164,6 +164,8 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("max_volume_error_small", r.report.max_volume_error[1])
       .set("min_thickness", r.report.min_thickness)
       .set("max_energy_rise", r.report.max_energy_rise)
+      .set("final_energy", model.energy(h))
+      .set("relative_tolerance", c.time.relative_tolerance)
       .set("positivity_projections", static_cast<long long>(r.report.projections))
       .set("max_projected_fraction", r.report.max_projected_fraction);
   j.set("status", "ok")

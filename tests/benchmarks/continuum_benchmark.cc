@@ -80,11 +80,13 @@ int main(int argc, char** argv) {
   file.parse_file(case_file);
   c.prepare(std::filesystem::path(case_file).parent_path().string());
   // The reference case has 5 sections; cells per section follow from the totals below.
-  const std::vector<unsigned int> meshes{25, 50, 100, 200, 400, 800, 1600, 3200};
-  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
-  std::printf("== reference: 6400 cells, rtol 1e-9 ... ");
+  // The step count grows with the mesh (contact lines crossing nodes, docs/continuum.md), so
+  // finer meshes and tighter tolerances than these cost minutes to hours per run.
+  const std::vector<unsigned int> meshes{25, 50, 100, 200, 400, 800};
+  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
+  std::printf("== reference: 1600 cells, rtol 1e-7 ... ");
   std::fflush(stdout);
-  const Result ref = solve(c, 6400, 1e-9);
+  const Result ref = solve(c, 1600, 1e-7);
   std::printf("sigma_s = %.8f, %.1f s, %ld steps, steady %d at t = %.4g\n", ref.sigma,
               ref.seconds, ref.steps, ref.steady, ref.t_steady);
   std::vector<Result> results;
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
               "h L1 err", "steps", "steady", "wall s");
   for (unsigned int cells : meshes)
     for (double rtol : tolerances) {
-      if (cells >= 1600 && rtol < 1e-7) continue; // slow and not informative
+      if (cells >= 800 && rtol < 1e-6) continue; // minutes, and no better than the reference
       Result r = solve(c, cells, rtol);
       r.sigma_error = std::abs(r.sigma - ref.sigma);
       r.profile_error = profile_error(r, ref);
@@ -116,7 +118,7 @@ int main(int argc, char** argv) {
                 best->cells, best->cells / c.channel.sections, best->rtol, best->sigma_error,
                 best->seconds);
   // Cost exponent in the number of cells at fixed tolerance: least squares of log t on log n.
-  for (double rtol : {1e-5, 1e-7}) {
+  for (double rtol : {1e-4, 1e-5}) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int n = 0;
     for (const auto& r : results)
