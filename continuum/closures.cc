@@ -154,8 +154,8 @@ ClosureValues ClosureParameters::at_frequency(double rpm) const {
       << "ill-posed for r > 1";
     throw std::invalid_argument(m.str());
   }
-  if (v.pressure_ratio() < 0 || v.mobility_big < 0 || v.mobility_small < 0 ||
-      v.diffusion_big < 0 || v.diffusion_small < 0 || v.earth_pressure <= 0)
+  if (v.pressure_ratio() < 0 || v.mobility_big < 0 || v.mobility_small < 0 || v.diffusion_big < 0 ||
+      v.diffusion_small < 0 || v.earth_pressure <= 0)
     throw std::invalid_argument("closures at " + std::to_string(rpm) +
                                 " rpm: mobilities, diffusivities and kappa_P must be >= 0 and "
                                 "K > 0 (check the closure table)");

@@ -11,9 +11,12 @@ double small_shift_position(const TwoLayerModel& model, const Vector& h, double 
   // from the right; y_s is interpolated linearly inside the cell where the sum reaches target.
   const auto& y = model.node_positions();
   const unsigned int n = model.nodes();
-  auto load = [&](unsigned int i) { return model.width_at_node(i) * h[model.index(small_layer, i)]; };
+  auto load = [&](unsigned int i) {
+    return model.width_at_node(i) * h[model.index(small_layer, i)];
+  };
   double total = 0;
-  for (unsigned int i = 0; i + 1 < n; ++i) total += 0.5 * (y[i + 1] - y[i]) * (load(i) + load(i + 1));
+  for (unsigned int i = 0; i + 1 < n; ++i)
+    total += 0.5 * (y[i + 1] - y[i]) * (load(i) + load(i + 1));
   const double target = 0.01 * percent * total;
   double sum = 0;
   for (unsigned int i = n - 1; i > 0; --i) {

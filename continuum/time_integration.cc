@@ -129,8 +129,8 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     // call that does not advance the time is the only sign of a failure.
     if (t <= last_output) {
       accepted_step_projection = nullptr;
-      throw std::runtime_error("continuum: ARKode could not advance past t = " +
-                               std::to_string(t) + " (step size collapsed or non-finite state)");
+      throw std::runtime_error("continuum: ARKode could not advance past t = " + std::to_string(t) +
+                               " (step size collapsed or non-finite state)");
     }
     last_output = t;
     for (Layer l : {big_layer, small_layer}) {

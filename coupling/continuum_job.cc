@@ -99,7 +99,8 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   const double t0 = wall_now();
   const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
   const continuum::ChannelProfile profile = c.profile();
-  const unsigned int cells = static_cast<unsigned int>(c.model.cells_per_section * c.channel.sections);
+  const unsigned int cells =
+      static_cast<unsigned int>(c.model.cells_per_section * c.channel.sections);
   continuum::TwoLayerModel model(profile, cells, closures);
   continuum::Vector h = c.initial_state(model);
   dem::ShakingParameters shaking = c.shaking;
@@ -127,8 +128,8 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
     if (fields) fields->write(model, y, t);
     if (!quiet && wall_now() - last_print > 2.0) {
       last_print = wall_now();
-      std::printf("  [%g rpm] t = %.4g of at most %.4g, sigma_s = %.4f\n", rpm, t,
-                  c.time.end_time, d.segregation_index);
+      std::printf("  [%g rpm] t = %.4g of at most %.4g, sigma_s = %.4f\n", rpm, t, c.time.end_time,
+                  d.segregation_index);
       std::fflush(stdout);
     }
   };

@@ -19,7 +19,8 @@ void ChannelParameters::declare(ParameterRegistry& r) {
   r.add("sections", sections, "-", 1, 1000,
         "Number n of trapezoidal sections (1: single trapezium).");
   r.add("section length", section_length, "d_s or mm", 1.0, 1e4, "Axial length L_s of a section.");
-  r.add("lower width", lower_width, "d_s or mm", 1.0, 1e4, "Width l_w at the narrow end of a section.");
+  r.add("lower width", lower_width, "d_s or mm", 1.0, 1e4,
+        "Width l_w at the narrow end of a section.");
   r.add("taper angle", taper_angle_deg, "degrees", 1.0, 89.0,
         "Angle alpha between a slanted sidewall and the shaking direction x; "
         "u_w = l_w + 2 L_s cot(alpha).");

@@ -99,7 +99,8 @@ continuum::ChannelProfile ContinuumCase::profile() const {
     const double mean_width = geometry->area(0, p.length) / p.length;
     p.width = [mean_width](double) { return mean_width; };
     // Nodes on the section ends still, so that section means are exact.
-    for (int k = 1; k < geometry->sections(); ++k) p.breaks.push_back(k * geometry->section_length());
+    for (int k = 1; k < geometry->sections(); ++k)
+      p.breaks.push_back(k * geometry->section_length());
   } else {
     p.width = [geometry](double y) { return geometry->width(y); };
     p.breaks = geometry->width_breaks();

@@ -72,7 +72,8 @@ double profile_error(const Result& a, const Result& ref) {
 
 int main(int argc, char** argv) {
   dealii::MultithreadInfo::set_thread_limit(1);
-  const std::string case_file = argc > 1 ? argv[1] : RATCHET_SOURCE_DIR "/cases/continuum/alpha60.prm";
+  const std::string case_file =
+      argc > 1 ? argv[1] : RATCHET_SOURCE_DIR "/cases/continuum/alpha60.prm";
   const std::string csv_path = argc > 2 ? argv[2] : "continuum_benchmark.csv";
   io::ParameterFile file;
   io::ContinuumCase c;
@@ -87,8 +88,8 @@ int main(int argc, char** argv) {
   std::printf("== reference: 1600 cells, rtol 1e-7 ... ");
   std::fflush(stdout);
   const Result ref = solve(c, 1600, 1e-7);
-  std::printf("sigma_s = %.8f, %.1f s, %ld steps, steady %d at t = %.4g\n", ref.sigma,
-              ref.seconds, ref.steps, ref.steady, ref.t_steady);
+  std::printf("sigma_s = %.8f, %.1f s, %ld steps, steady %d at t = %.4g\n", ref.sigma, ref.seconds,
+              ref.steps, ref.steady, ref.t_steady);
   std::vector<Result> results;
   std::printf("%6s %7s %10s %10s %10s %8s %7s %10s\n", "cells", "rtol", "sigma_s", "sigma err",
               "h L1 err", "steps", "steady", "wall s");

@@ -157,9 +157,9 @@ TEST(WidthResolvedChannel, SingleLayerReachesTheWeightedWedge) {
     EXPECT_GE(report.min_thickness, -1e-14);
     double error = 0;
     for (unsigned int i = 0; i < model.nodes(); ++i)
-      error += model.node_areas()[i] *
-               std::abs(h[model.index(small_layer, i)] -
-                        std::max(0.0, f * (model.node_positions()[i] - yc)));
+      error +=
+          model.node_areas()[i] * std::abs(h[model.index(small_layer, i)] -
+                                           std::max(0.0, f * (model.node_positions()[i] - yc)));
     error /= V;
     std::printf("cells %u: relative L1 error %.3e\n", cells, error);
     if (previous > 0) {

@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <functional>
-#include <vector>
 #include <gtest/gtest.h>
+#include <vector>
 
 using namespace ratchet::continuum;
 

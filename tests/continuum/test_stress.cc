@@ -52,7 +52,8 @@ std::string run(const StressCase& s) {
   }
   for (double v : h)
     if (!std::isfinite(v)) return "non-finite thickness";
-  if (report.min_thickness < -1e-14) return "negative thickness " + std::to_string(report.min_thickness);
+  if (report.min_thickness < -1e-14)
+    return "negative thickness " + std::to_string(report.min_thickness);
   for (int l = 0; l < 2; ++l)
     if (report.max_volume_error[l] > 1e-12)
       return "volume error " + std::to_string(report.max_volume_error[l]);

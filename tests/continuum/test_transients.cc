@@ -55,7 +55,8 @@ TEST(ContinuumTransient, BarenblattProfileWithDriftConverges) {
     const double dy = L / cells;
     for (unsigned int i = 0; i < model.nodes(); ++i) {
       const double w = (i == 0 || i + 1 == model.nodes()) ? 0.5 : 1;
-      error += w * dy * std::abs(h[model.index(small_layer, i)] - exact(model.node_positions()[i], t1));
+      error +=
+          w * dy * std::abs(h[model.index(small_layer, i)] - exact(model.node_positions()[i], t1));
     }
     errors.push_back(error / volume);
     std::printf("cells %u: relative L1 error %.3e (%ld steps)\n", cells, errors.back(),
@@ -106,7 +107,8 @@ TEST(ContinuumTransient, CosineModesDecayAtTheEigenvaluesOfTheLinearisedSystem) 
         for (unsigned int i = 0; i < model.nodes(); ++i) {
           const double M = model.node_areas()[i];
           a += M * mode(i) *
-               (w[0] * (y[model.index(big_layer, i)] - hb) + w[1] * (y[model.index(small_layer, i)] - hs));
+               (w[0] * (y[model.index(big_layer, i)] - hb) +
+                w[1] * (y[model.index(small_layer, i)] - hs));
           n += M * mode(i) * mode(i);
         }
         return a / n;
@@ -118,8 +120,9 @@ TEST(ContinuumTransient, CosineModesDecayAtTheEigenvaluesOfTheLinearisedSystem) 
       time.relative_tolerance = rtol, time.absolute_tolerance = rtol * 1e-3;
       const auto report = integrate(model, h, time);
       const double measured = -std::log(amplitude(h) / a0) / time.end_time;
-      std::printf("k = %d, lambda = %.4f: rate %.8e, expected %.8e, relative error %.2e (%ld steps)\n",
-                  k, lambda, measured, rate, measured / rate - 1, report.steps);
+      std::printf(
+          "k = %d, lambda = %.4f: rate %.8e, expected %.8e, relative error %.2e (%ld steps)\n", k,
+          lambda, measured, rate, measured / rate - 1, report.steps);
       EXPECT_NEAR(measured / rate, 1.0, 10 * (rtol / eps + eps));
       EXPECT_LT(report.max_volume_error[0], 1e-12);
       EXPECT_LT(report.max_volume_error[1], 1e-12);

@@ -56,8 +56,7 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"channel/periodic=true"}, "periodic"), {"channel/periodic"});
   expect_clear_error(run({"closures/source=table", "closures/table file=/no/table.csv"}, "table"),
                      {"/no/table.csv"});
-  expect_clear_error(run({"model/cells per section=0"}, "cells"),
-                     {"model/cells per section", "0"});
+  expect_clear_error(run({"model/cells per section=0"}, "cells"), {"model/cells per section", "0"});
   expect_clear_error(run({"sweep/frequencies=90, x"}, "sweep"), {"sweep/frequencies", "x"});
 }
 

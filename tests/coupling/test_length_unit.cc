@@ -23,9 +23,9 @@ TEST(LengthUnit, MillimetresGiveTheSameChannelAsGrainDiameters) {
   // The paper's 60-degree channel: L_s = 25.115 d_s = 125.575 mm for d_s = 5 mm, and so on.
   Parsed in_d{"channel/section length=25.115", "channel/lower width=14", "channel/wall height=40",
               "shaking/amplitude=14"};
-  Parsed in_mm{"channel/length unit=mm",      "shaking/small grain diameter=5",
+  Parsed in_mm{"channel/length unit=mm",         "shaking/small grain diameter=5",
                "channel/section length=125.575", "channel/lower width=70",
-               "channel/wall height=200",       "shaking/amplitude=70"};
+               "channel/wall height=200",        "shaking/amplitude=70"};
   const dem::ChannelGeometry a(in_d.c.channel), b(in_mm.c.channel);
   // Tolerance: the only difference is one division by 5 per length, exact to a few ulp.
   const double tol = 1e-12;
