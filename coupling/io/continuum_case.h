@@ -18,7 +18,7 @@ namespace ratchet::io {
 
 struct ContinuumModelParameters {
   std::string geometry = "homogenised"; ///< homogenised | width resolved
-  int cells_per_section = 40;
+  int cells_per_section = 10; ///< the benchmark's choice (docs/continuum.md)
   std::string initial_layers = "flat"; ///< flat | left half | jump
   void declare(ParameterRegistry& r);
 };

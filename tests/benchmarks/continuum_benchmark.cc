@@ -104,20 +104,34 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       results.push_back(std::move(r));
     }
+  // Cheapest setting below 1e-3, and the cheapest that stays below it at every tighter
+  // tolerance on the same mesh (a coarse mesh can pass at one tolerance by cancellation of
+  // its space and time errors, and fail at a tighter one).
   const Result* best = nullptr;
-  for (const auto& r : results)
-    if (r.steady && r.sigma_error < 1e-3 && (!best || r.seconds < best->seconds)) best = &r;
+  const Result* robust = nullptr;
+  for (const auto& r : results) {
+    if (!r.steady || r.sigma_error >= 1e-3) continue;
+    if (!best || r.seconds < best->seconds) best = &r;
+    bool holds = true;
+    for (const auto& q : results)
+      if (q.cells == r.cells && q.rtol < r.rtol && q.sigma_error >= 1e-3) holds = false;
+    if (holds && (!robust || r.seconds < robust->seconds)) robust = &r;
+  }
   std::ofstream csv(csv_path);
-  csv << "cells,rtol,sigma_s,sigma_error,profile_error,steps,steady,wall_seconds,ratio_to_best\n";
+  csv << "cells,rtol,sigma_s,sigma_error,profile_error,steps,steady,wall_seconds,ratio_to_chosen\n";
   for (const auto& r : results)
     csv << r.cells << "," << r.rtol << "," << r.sigma << "," << r.sigma_error << ","
         << r.profile_error << "," << r.steps << "," << r.steady << "," << r.seconds << ","
-        << (best ? r.seconds / best->seconds : 0) << "\n";
-  if (best)
-    std::printf("cheapest setting with sigma_s error < 1e-3: %u cells (%u per section), rtol %.0e: "
-                "error %.2e, %.4f s\n",
-                best->cells, best->cells / c.channel.sections, best->rtol, best->sigma_error,
-                best->seconds);
+        << (robust ? r.seconds / robust->seconds : 0) << "\n";
+  auto report = [&](const char* what, const Result* r) {
+    if (r)
+      std::printf("%s: %u cells (%u per section), rtol %.0e: sigma_s error %.2e, h error %.2e, "
+                  "%.4f s\n",
+                  what, r->cells, r->cells / c.channel.sections, r->rtol, r->sigma_error,
+                  r->profile_error, r->seconds);
+  };
+  report("cheapest setting with sigma_s error < 1e-3", best);
+  report("cheapest that also holds at every tighter tolerance", robust);
   // Cost exponent in the number of cells at fixed tolerance: least squares of log t on log n.
   for (double rtol : {1e-4, 1e-5}) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;

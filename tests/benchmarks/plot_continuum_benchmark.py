@@ -25,7 +25,7 @@ for ax, key, label in ((axes[0], "sigma_error", "|sigma_s - reference|"),
 axes[0].axhline(1e-3, color="k", lw=0.8, ls="--")
 axes[0].legend(fontsize=7, ncol=2)
 fig.suptitle("Continuum model, 60-degree channel at 105 rpm: error against run time "
-             "(markers: rtol 1e-3 ... 1e-9)")
+             "(markers: rtol 1e-3 at the top, tighter below)")
 fig.tight_layout()
 fig.savefig(out, dpi=120)
 print("wrote", out)
