@@ -21,6 +21,14 @@ int project_accepted_step(realtype, N_Vector y, void*) {
   (*accepted_step_projection)(*dealii::SUNDIALS::internal::unwrap_nvector<Vector>(y));
   return 0;
 }
+
+/// Installs the projection for the lifetime of one integration, exceptions included.
+struct ProjectionScope {
+  explicit ProjectionScope(std::function<void(Vector&)>* f) { accepted_step_projection = f; }
+  ~ProjectionScope() { accepted_step_projection = nullptr; }
+  ProjectionScope(const ProjectionScope&) = delete;
+  ProjectionScope& operator=(const ProjectionScope&) = delete;
+};
 } // namespace
 
 void TimeParameters::declare(ParameterRegistry& r) {
@@ -70,7 +78,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
       }
     }
   };
-  accepted_step_projection = &projection;
+  const ProjectionScope scope(&projection);
 
   ode.implicit_function = [&](double, const Vector& y, Vector& f) -> int {
     for (double v : y)
@@ -128,7 +136,6 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     // deal.II 9.4 ignores ARKode's return flags in release builds and retries forever: a
     // call that does not advance the time is the only sign of a failure.
     if (t <= last_output) {
-      accepted_step_projection = nullptr;
       throw std::runtime_error("continuum: ARKode could not advance past t = " + std::to_string(t) +
                                " (step size collapsed or non-finite state)");
     }
@@ -161,7 +168,6 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     ode.solve_ode_incrementally(h, next);
     t = next;
   }
-  accepted_step_projection = nullptr;
   void* mem = ode.get_arkode_memory();
   ARKStepGetNumSteps(mem, &report.steps);
   ARKStepGetNumErrTestFails(mem, &report.failed_steps);
