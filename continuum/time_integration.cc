@@ -50,13 +50,17 @@ void TimeParameters::declare(ParameterRegistry& r) {
 IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameters& p,
                             const Observer& observer) {
   using ARKode = dealii::SUNDIALS::ARKode<Vector>;
-  ARKode::AdditionalData data(0.0, p.end_time, p.initial_step, p.output_interval,
-                              /*minimum_step_size*/ 0.0, /*maximum_order*/ 3,
-                              /*maximum_non_linear_iterations*/ 10,
-                              /*implicit_function_is_linear*/ false,
-                              /*implicit_function_is_time_independent*/ true,
-                              /*mass_is_time_independent*/ true, 3, p.absolute_tolerance,
-                              p.relative_tolerance);
+  // final_time is the stop time of the first interval only (deal.II sets each later one):
+  // with the end time there, ARKode stepped past the first output and interpolated back, and
+  // that interpolated state (not positivity-projected) broke the energy check (B = 100,
+  // D = 1e4: a rise of 1.4e-4 |E| at t = 500).
+  ARKode::AdditionalData data(
+      0.0, std::min(p.end_time, p.output_interval), p.initial_step, p.output_interval,
+      /*minimum_step_size*/ 0.0, /*maximum_order*/ 3,
+      /*maximum_non_linear_iterations*/ 10,
+      /*implicit_function_is_linear*/ false,
+      /*implicit_function_is_time_independent*/ true,
+      /*mass_is_time_independent*/ true, 3, p.absolute_tolerance, p.relative_tolerance);
   ARKode ode(data);
   IntegrationReport report;
   const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
