@@ -225,7 +225,19 @@ int run_continuum_job(const JobOptions& opt) {
   // A few hundred unknowns in 1D: deal.II's thread pool for vector operations costs more than
   // it gives (measured: about a fifth of the run time spent in TBB and sched_yield).
   dealii::MultithreadInfo::set_thread_limit(1);
-  if (opt.force) fs::remove_all(dir);
+  if (opt.force && fs::exists(dir)) {
+    // Only what a continuum run writes: --force on a folder with other files keeps them.
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      const bool ours = name == "parameters.prm" || name == "summary.json" ||
+                        name == "time_series.csv" || name == "profile.csv" || name == "sweep.csv" ||
+                        name == "fields.pvd" ||
+                        (name.rfind("fields_", 0) == 0 && entry.path().extension() == ".vtu") ||
+                        (entry.is_directory() && name.size() > 1 && name[0] == 'N' &&
+                         fs::exists(entry.path() / "summary.json"));
+      if (ours) fs::remove_all(entry.path());
+    }
+  }
   fs::create_directories(dir);
   dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
 
