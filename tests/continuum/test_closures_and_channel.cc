@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Closure tables in N (the contract with the coupling part) and the width-resolved channel.
 #include "closures.h"
+#include "invariants.h"
 #include "time_integration.h"
 #include "two_layer_model.h"
 
@@ -153,8 +154,7 @@ TEST(WidthResolvedChannel, SingleLayerReachesTheWeightedWedge) {
     time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady);
-    EXPECT_LT(report.max_volume_error[1], 1e-12);
-    EXPECT_GE(report.min_thickness, -1e-14);
+    expect_invariants(report, model, h, time.relative_tolerance);
     double error = 0;
     for (unsigned int i = 0; i < model.nodes(); ++i)
       error +=

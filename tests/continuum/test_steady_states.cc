@@ -3,6 +3,7 @@
 // (../shared/reference/continuum-model.md, section 3.4): the discrete lake at rest stays put,
 // and the time-dependent solver converges to the single-layer wedge and to the two-layer
 // three-zone state at the observed order.
+#include "invariants.h"
 #include "time_integration.h"
 #include "two_layer_model.h"
 
@@ -87,8 +88,7 @@ TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtSecondOrder) {
     time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady) << cells << " cells";
-    EXPECT_LT(report.max_volume_error[1], 1e-12);
-    EXPECT_GE(report.min_thickness, -1e-14);
+    expect_invariants(report, model, h, time.relative_tolerance);
     double error = 0;
     const double dy = L / cells;
     for (unsigned int i = 0; i < model.nodes(); ++i) {
@@ -181,12 +181,7 @@ TEST(ContinuumSteadyState, TwoLayersConvergeToTheThreeZoneState) {
     time.relative_tolerance = 1e-7, time.absolute_tolerance = 1e-10;
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady) << cells << " cells";
-    EXPECT_LT(report.max_volume_error[0], 1e-12);
-    EXPECT_LT(report.max_volume_error[1], 1e-12);
-    EXPECT_GE(report.min_thickness, -1e-14);
-    // The semi-discrete energy decays exactly; the integrated one may rise by what the time
-    // error allows: dE = sum mu M dh with |dh| <= rtol |h|, so at most rtol |E|.
-    EXPECT_LE(report.max_energy_rise, time.relative_tolerance * std::abs(model.energy(h)));
+    expect_invariants(report, model, h, time.relative_tolerance);
     double error = 0;
     const double dy = L / cells;
     for (unsigned int i = 0; i < model.nodes(); ++i) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Time-dependent solutions against closed forms: the Barenblatt profile carried by a drift,
 // and the decay of small cosine modes at the eigenvalues of the linearised system.
+#include "invariants.h"
 #include "time_integration.h"
 #include "two_layer_model.h"
 
@@ -48,9 +49,7 @@ TEST(ContinuumTransient, BarenblattProfileWithDriftConverges) {
     time.end_time = t1 - t0, time.output_interval = 5;
     time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
     const auto report = integrate(model, h, time);
-    EXPECT_LT(report.max_volume_error[1], 1e-12);
-    EXPECT_GE(report.min_thickness, -1e-14);
-    EXPECT_LE(report.max_energy_rise, time.relative_tolerance * std::abs(model.energy(h)));
+    expect_invariants(report, model, h, time.relative_tolerance);
     double error = 0;
     const double dy = L / cells;
     for (unsigned int i = 0; i < model.nodes(); ++i) {
@@ -124,8 +123,7 @@ TEST(ContinuumTransient, CosineModesDecayAtTheEigenvaluesOfTheLinearisedSystem) 
           "k = %d, lambda = %.4f: rate %.8e, expected %.8e, relative error %.2e (%ld steps)\n", k,
           lambda, measured, rate, measured / rate - 1, report.steps);
       EXPECT_NEAR(measured / rate, 1.0, 10 * (rtol / eps + eps));
-      EXPECT_LT(report.max_volume_error[0], 1e-12);
-      EXPECT_LT(report.max_volume_error[1], 1e-12);
+      expect_invariants(report, model, h, rtol);
     }
   }
 }
