@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// The paper's diagnostics from the layers, on profiles where they are known exactly.
+#include "layer_diagnostics.h"
+
+#include <gtest/gtest.h>
+
+using namespace ratchet::continuum;
+
+namespace {
+ClosureValues with_pressure_ratio(double r) {
+  ClosureValues c;
+  c.pressure_factor = r, c.density_ratio = 1;
+  return c;
+}
+} // namespace
+
+// Flat layers: psi percent of the small volume lies in the last psi percent of the channel,
+// so ybar_s(psi) = (psi/100) L / L_s = (psi/100) n exactly; sigma_s = 0 and P' = 0.
+TEST(LayerDiagnostics, FlatLayers) {
+  const int sections = 5;
+  TwoLayerModel model(125.575, 50, with_pressure_ratio(0.9));
+  const Vector h = model.make_state(0.7, 0.7);
+  const auto d = diagnose(model, h, sections, {2.5, 5, 10, 15}, 0.86);
+  EXPECT_NEAR(d.segregation_index, 0, 1e-14);
+  const double psi[] = {2.5, 5, 10, 15};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(d.scaled_shift[k], psi[k] / 100 * sections, 1e-12);
+  EXPECT_NEAR(d.pressure_gradient, 0, 1e-14);
+  for (double p : d.section_pressure) EXPECT_NEAR(p, 0.9 * 0.7, 1e-14);
+}
+
+// h_b linear in y: P = r h_b is linear, its section means lie on the same line, and the
+// least-squares slope over the sections is r times the slope of h_b exactly; the scaled
+// gradient divides by A omega^2 and kappa is its inverse.
+TEST(LayerDiagnostics, LinearPressureGivesItsSlope) {
+  const double L = 100, slope = 0.004, r = 0.8, drive = 0.5;
+  TwoLayerModel model(L, 40, with_pressure_ratio(r));
+  Vector h = model.make_state(0.0, 1.0);
+  for (unsigned int i = 0; i < model.nodes(); ++i)
+    h[model.index(big_layer, i)] = 0.2 + slope * model.node_positions()[i];
+  const auto d = diagnose(model, h, 4, {5}, drive);
+  EXPECT_NEAR(d.pressure_gradient, r * slope, 1e-14);
+  EXPECT_NEAR(d.scaled_gradient, r * slope / drive, 1e-13);
+  EXPECT_NEAR(d.kappa, drive / (r * slope), 1e-9);
+}
