@@ -93,7 +93,7 @@ struct FrequencyResult {
   double steady_time = -1; ///< < 0: not reached
 };
 
-/// The model at one frequency, from flat layers to steady state (or the end time).
+/// The model at one frequency, from the initial layers to steady state (or the end time).
 FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::path& dir,
                               bool quiet) {
   const double t0 = wall_now();
