@@ -155,12 +155,9 @@ TEST(WidthResolvedChannel, SingleLayerReachesTheWeightedWedge) {
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady);
     expect_invariants(report, model, h, time.relative_tolerance);
-    double error = 0;
-    for (unsigned int i = 0; i < model.nodes(); ++i)
-      error +=
-          model.node_areas()[i] * std::abs(h[model.index(small_layer, i)] -
-                                           std::max(0.0, f * (model.node_positions()[i] - yc)));
-    error /= V;
+    const double error =
+        l1_distance(model, h, small_layer, [&](double y) { return std::max(0.0, f * (y - yc)); }) /
+        V;
     std::printf("cells %u: relative L1 error %.3e\n", cells, error);
     if (previous > 0) {
       EXPECT_GT(previous / error, 2.0) << cells << " cells";

@@ -89,15 +89,9 @@ TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtSecondOrder) {
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady) << cells << " cells";
     expect_invariants(report, model, h, time.relative_tolerance);
-    double error = 0;
-    const double dy = L / cells;
-    for (unsigned int i = 0; i < model.nodes(); ++i) {
-      const double y = model.node_positions()[i];
-      const double exact = std::max(0.0, f * (y - yc));
-      error +=
-          std::abs(h[model.index(small_layer, i)] - exact) * (y == 0 || y == L ? 0.5 * dy : dy);
-    }
-    error /= V;
+    const double error =
+        l1_distance(model, h, small_layer, [&](double y) { return std::max(0.0, f * (y - yc)); }) /
+        V;
     std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
                 report.steps, report.time);
     errors.push_back(error);
@@ -182,17 +176,16 @@ TEST(ContinuumSteadyState, TwoLayersConvergeToTheThreeZoneState) {
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady) << cells << " cells";
     expect_invariants(report, model, h, time.relative_tolerance);
-    double error = 0;
-    const double dy = L / cells;
-    for (unsigned int i = 0; i < model.nodes(); ++i) {
-      const double y = model.node_positions()[i], w = (i == 0 || i + 1 == model.nodes()) ? 0.5 : 1;
-      double hs, hb;
-      exact.at(y, hs, hb);
-      error += w * dy *
-               (std::abs(h[model.index(small_layer, i)] - hs) +
-                std::abs(h[model.index(big_layer, i)] - hb));
-    }
-    error /= 2 * H0 * L;
+    auto exact_layer = [&](Layer l) {
+      return [&exact, l](double y) {
+        double hs, hb;
+        exact.at(y, hs, hb);
+        return l == small_layer ? hs : hb;
+      };
+    };
+    const double error = (l1_distance(model, h, small_layer, exact_layer(small_layer)) +
+                          l1_distance(model, h, big_layer, exact_layer(big_layer))) /
+                         (2 * H0 * L);
     std::printf("cells %u: relative L1 error %.3e (%ld steps, %ld failed, t = %.3g)\n", cells,
                 error, report.steps, report.failed_steps, report.time);
     errors.push_back(error);

@@ -50,14 +50,8 @@ TEST(ContinuumTransient, BarenblattProfileWithDriftConverges) {
     time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
     const auto report = integrate(model, h, time);
     expect_invariants(report, model, h, time.relative_tolerance);
-    double error = 0;
-    const double dy = L / cells;
-    for (unsigned int i = 0; i < model.nodes(); ++i) {
-      const double w = (i == 0 || i + 1 == model.nodes()) ? 0.5 : 1;
-      error +=
-          w * dy * std::abs(h[model.index(small_layer, i)] - exact(model.node_positions()[i], t1));
-    }
-    errors.push_back(error / volume);
+    errors.push_back(l1_distance(model, h, small_layer, [&](double y) { return exact(y, t1); }) /
+                     volume);
     std::printf("cells %u: relative L1 error %.3e (%ld steps)\n", cells, errors.back(),
                 report.steps);
   }
