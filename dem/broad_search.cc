@@ -171,7 +171,7 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
     std::fill(nl.pair_i.begin() + nl.pair_start[i], nl.pair_i.begin() + nl.pair_start[i + 1],
               static_cast<std::uint32_t>(i));
 
-  // Wall candidates: the base when close to it, sidewall segments within reach.
+  // Wall candidates: sidewall segments within reach (the base needs no list).
   const auto& segs = geometry_.segments();
   const double H = geometry_.wall_height();
   nl.wall_start.assign(n + 1, 0);
@@ -179,7 +179,6 @@ void BroadSearch::find_walls_and_split(GrainStore& g, NeighbourList& nl) {
   const double shifts[3] = {0.0, -L, L};
   for (std::size_t i = 0; i < n; ++i) {
     const double reach = g.radius[i] + skin;
-    if (g.z[i] < reach) nl.wall_index.push_back(kBaseWall), nl.wall_shift.push_back(0);
     if (g.z[i] < H + reach) {
       for (int img = 0; img < (periodic ? 3 : 1); ++img) {
         const double py = g.y[i] - shifts[img];

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Fine search and contact forces: grain pairs (pair_forces.cc) and grain-wall (wall_forces.cc).
-// Each thread owns a contiguous range of grains; forces on grains of another thread's range go
-// to a thread-private scratch buffer that the owner adds in a fixed order (deterministic).
+// Each thread owns a contiguous range of grains and accumulates contact forces in a private
+// buffer; forces on grains of another thread's range stay there until the owner adds them in a
+// fixed order (deterministic).
 
 #include "channel_geometry.h"
 #include "contact_law.h"
@@ -30,10 +31,20 @@ struct InterfaceContact {
   double force_down; ///< vertical force of the big grain on the small one, downward positive
 };
 
-/// Per-thread accumulators and the scratch buffer for forces on other threads' grains.
+/// Contact force and torque on one grain, interleaved in one cache line: a contact updates
+/// each of its grains with one vector read-modify-write (six separate arrays took twelve
+/// scalar ones, the largest cost of the pair kernel).
+struct alignas(64) GrainLoad {
+  double f[4]; ///< force x, y, z; the fourth lane is padding
+  double t[4]; ///< torque x, y, z; the fourth lane is padding
+};
+
+/// Per-thread accumulators, including the forces on other threads' grains.
 struct ThreadScratch {
-  std::vector<double> fx, fy, fz, tx, ty, tz;
-  std::uint32_t lo = 0, hi = 0; ///< touched range [lo, hi) of the scratch buffer
+  /// Contact loads by grain index. The thread's own range is moved into the GrainStore (and
+  /// zeroed) at the end of its force phase; [lo, hi) holds loads on other threads' grains.
+  std::vector<GrainLoad> load;
+  std::uint32_t lo = 0, hi = 0;
   double dissipation = 0;       ///< energy dissipated in contacts this step / dt
   double elastic = 0;           ///< 1/2 k delta^2 summed over contacts
   double wall_force_x = 0;      ///< sum of wall forces along x (lab-frame wall power / V)
@@ -43,12 +54,12 @@ struct ThreadScratch {
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
   // Per-contact buffers of the batched pair kernel: the pair, its separation x_i - x_j, the
-  // force on i and n x force.
+  // force F on i and F x n (the torque on either grain over its radius).
   std::vector<std::uint32_t> contact_i, contact_j;
   std::vector<std::int32_t> contact_type;
   std::vector<double> cdx, cdy, cdz, cfx, cfy, cfz, ccx, ccy, ccz;
   void resize(std::size_t n);
-  void clear_scratch();
+  void clear_scratch(); ///< zero the loads on other threads' grains
 };
 
 struct ForceFlags {
@@ -61,9 +72,14 @@ void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const ContactTa
                          bool periodic, ForceFlags flags, std::uint32_t begin, std::uint32_t end,
                          ThreadScratch& scratch);
 
-/// Wall and base forces for grains [begin, end); one force per touched wall feature.
+/// Sidewall and end-wall forces for grains [begin, end), into the scratch loads; one force per
+/// touched wall feature.
 void compute_wall_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
                          const ChannelGeometry& geometry, ForceFlags flags, std::uint32_t begin,
                          std::uint32_t end, ThreadScratch& scratch);
+
+/// Base-plane forces for grains [begin, end), added to the GrainStore's forces and torques.
+void compute_base_forces(GrainStore& g, const ContactTable& table, ForceFlags flags,
+                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch);
 
 } // namespace ratchet::dem

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Velocity-Verlet time integration and the force pipeline of one step.
 #include "dem_system.h"
+#include "simd_transpose.h"
 
 #include <algorithm>
 #include <chrono>
@@ -140,7 +141,7 @@ void DemSystem::rebuild_team() {
 #pragma omp single
   {
     for (auto& s : scratch_)
-      if (s.fx.size() != grains_.size()) s.resize(grains_.size());
+      if (s.load.size() != grains_.size()) s.resize(grains_.size());
     times_.broad_search += seconds_since(t0);
   }
 }
@@ -239,8 +240,12 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
   s.pair_contacts = s.wall_contacts = 0;
   s.interface.clear();
   const auto t0 = Clock::now();
+  compute_pair_forces(g, nl_, table_, geometry_.periodic(), flags, b, e, s);
+  const auto t1 = Clock::now();
+  compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
   {
-    // Body forces: inertial (channel frame), the extra axial force per species, gravity.
+    // Contact loads plus the body forces: inertial (channel frame), the extra axial force per
+    // species, gravity.
     double* __restrict fx = g.fx.data();
     double* __restrict fy = g.fy.data();
     double* __restrict fz = g.fz.data();
@@ -249,17 +254,43 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
     double* __restrict tz = g.tz.data();
     const double* __restrict mass = g.mass.data();
     const Species* __restrict sp = g.species.data();
+    GrainLoad* __restrict load = s.load.data();
     const double a_small = axial_force_[small], a_big = axial_force_[big], grav = gravity;
-#pragma omp simd
-    for (std::size_t i = b; i < e; ++i) {
+    std::size_t i = b;
+#ifdef __AVX512F__
+    // Eight grains at a time: their records transposed to one vector per component.
+    for (; i + 8 <= e; i += 8) {
+      __m512d record[8], component[8];
+      for (int k = 0; k < 8; ++k) {
+        record[k] = _mm512_load_pd(load[i + k].f);
+        _mm512_store_pd(load[i + k].f, _mm512_setzero_pd());
+      }
+      transpose8x8(record, component);
+      const __m512d m = _mm512_loadu_pd(mass + i);
+      const __m512i species =
+          _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(sp + i)));
+      const __mmask8 is_big = _mm512_cmpeq_epi64_mask(species, _mm512_set1_epi64(big));
+      const __m512d axial =
+          _mm512_mask_blend_pd(is_big, _mm512_set1_pd(a_small), _mm512_set1_pd(a_big));
+      _mm512_storeu_pd(fx + i, _mm512_fmadd_pd(m, _mm512_set1_pd(frame_acc), component[0]));
+      _mm512_storeu_pd(fy + i, _mm512_fmadd_pd(m, axial, component[1]));
+      _mm512_storeu_pd(fz + i, _mm512_fnmadd_pd(m, _mm512_set1_pd(grav), component[2]));
+      _mm512_storeu_pd(tx + i, component[4]);
+      _mm512_storeu_pd(ty + i, component[5]);
+      _mm512_storeu_pd(tz + i, component[6]);
+    }
+#endif
+    for (; i < e; ++i) {
       const double m = mass[i];
-      fx[i] = m * frame_acc, fy[i] = m * (sp[i] == big ? a_big : a_small), fz[i] = -m * grav;
-      tx[i] = ty[i] = tz[i] = 0;
+      GrainLoad& l = load[i];
+      fx[i] = m * frame_acc + l.f[0];
+      fy[i] = m * (sp[i] == big ? a_big : a_small) + l.f[1];
+      fz[i] = l.f[2] - m * grav;
+      tx[i] = l.t[0], ty[i] = l.t[1], tz[i] = l.t[2];
+      l = GrainLoad{};
     }
   }
-  compute_pair_forces(g, nl_, table_, geometry_.periodic(), flags, b, e, s);
-  const auto t1 = Clock::now();
-  compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
+  compute_base_forces(g, table_, flags, b, e, s);
   if (t == 0) {
     times_.pair_forces += std::chrono::duration<double>(t1 - t0).count();
     times_.wall_forces += seconds_since(t1);
@@ -275,8 +306,9 @@ void DemSystem::reduce_phase(int t) {
     const ThreadScratch& o = scratch_[u];
     const std::uint32_t lo = std::max(o.lo, b), hi = std::min(o.hi, e);
     for (std::size_t i = lo; i < hi; ++i) {
-      g.fx[i] += o.fx[i], g.fy[i] += o.fy[i], g.fz[i] += o.fz[i];
-      g.tx[i] += o.tx[i], g.ty[i] += o.ty[i], g.tz[i] += o.tz[i];
+      const GrainLoad& l = o.load[i];
+      g.fx[i] += l.f[0], g.fy[i] += l.f[1], g.fz[i] += l.f[2];
+      g.tx[i] += l.t[0], g.ty[i] += l.t[1], g.tz[i] += l.t[2];
     }
   }
 }

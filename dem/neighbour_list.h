@@ -12,15 +12,13 @@
 
 namespace ratchet::dem {
 
-constexpr std::int32_t kBaseWall = -1; ///< wall candidate index of the base plane z = 0
-
 struct NeighbourList {
   // Pair candidates of grain i are pair_j[pair_start[i] .. pair_start[i+1]), all with j > i;
   // pair_i repeats i for each, so that the fine search is one flat loop over candidates.
   std::vector<std::uint32_t> pair_start, pair_i, pair_j;
   std::vector<std::int32_t> species; ///< per grain, as int32 (byte gathers do not vectorise)
   std::vector<double> pair_shift;    ///< periodic only: image shift added to y_j
-  // Wall candidates of grain i: segment index or kBaseWall, with periodic image shift.
+  // Wall candidates of grain i: segment index, with periodic image shift.
   std::vector<std::uint32_t> wall_start;
   std::vector<std::int32_t> wall_index;
   std::vector<double> wall_shift;

@@ -1,13 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Fine search over the Verlet list and grain-grain contact forces.
 #include "contact_forces.h"
+#include "simd_transpose.h"
 
 #include <algorithm>
 #include <cmath>
-
-#ifdef __AVX512F__
-#include <immintrin.h>
-#endif
 
 namespace ratchet::dem {
 
@@ -23,14 +20,13 @@ ContactTable::ContactTable(const ContactParameters& p, const SpeciesParameters& 
 }
 
 void ThreadScratch::resize(std::size_t n) {
-  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) v->assign(n, 0.0);
+  load.assign(n, GrainLoad{});
   lo = static_cast<std::uint32_t>(n), hi = 0;
 }
 
 void ThreadScratch::clear_scratch() {
-  for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz})
-    if (hi > lo) std::fill(v->begin() + lo, v->begin() + hi, 0.0);
-  lo = static_cast<std::uint32_t>(fx.size()), hi = 0;
+  if (hi > lo) std::fill(load.begin() + lo, load.begin() + hi, GrainLoad{});
+  lo = static_cast<std::uint32_t>(load.size()), hi = 0;
 }
 
 namespace {
@@ -150,7 +146,8 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
   double* __restrict ocx = s.ccx.data();
   double* __restrict ocy = s.ccy.data();
   double* __restrict ocz = s.ccz.data();
-  // Coefficients as plain arrays indexed by contact type: gathers from them vectorise.
+  // Coefficients by contact type, picked with two selects (vector blends): cheaper than a
+  // gather from the three-entry tables.
   double kn[3], cn[3], ct[3], mu[3], inv_d[3];
   for (int t = 0; t < 3; ++t)
     kn[t] = table.pair[t].k_n, cn[t] = table.pair[t].c_n, ct[t] = table.pair[t].c_t,
@@ -164,46 +161,66 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / d;
     const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = ri + rj - d;
     const int type = cto[c];
+    auto pick = [type](const double* v) { return type == 0 ? v[0] : type == 1 ? v[1] : v[2]; };
     const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
                  az = ri * wz[i] + rj * wz[j];
     const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
     const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
     const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
     double fx, fy, fz;
-    const ContactCoefficients coefficients{kn[type], cn[type], ct[type], mu[type]};
+    const ContactCoefficients coefficients{pick(kn), pick(cn), pick(ct), pick(mu)};
     contact_force<kEnergy>(coefficients, delta, nx, ny, nz, ux, uy, uz, fx, fy, fz, &dissipation);
     ofx[c] = fx, ofy[c] = fy, ofz[c] = fz;
-    ocx[c] = ny * fz - nz * fy, ocy[c] = nz * fx - nx * fz, ocz[c] = nx * fy - ny * fx;
-    max_overlap = std::max(max_overlap, delta * inv_d[type]);
-    if constexpr (kEnergy) elastic += 0.5 * kn[type] * delta * delta;
+    ocx[c] = fy * nz - fz * ny, ocy[c] = fz * nx - fx * nz, ocz[c] = fx * ny - fy * nx;
+    max_overlap = std::max(max_overlap, delta * pick(inv_d));
+    if constexpr (kEnergy) elastic += 0.5 * coefficients.k_n * delta * delta;
   }
 
-  // (3) Accumulate: force F on i and -F on j, torque -r (n x F) on both.
-  double* __restrict fxa = g.fx.data();
-  double* __restrict fya = g.fy.data();
-  double* __restrict fza = g.fz.data();
-  double* __restrict txa = g.tx.data();
-  double* __restrict tya = g.ty.data();
-  double* __restrict tza = g.tz.data();
-  std::uint32_t lo = s.lo, hi = s.hi;
-  for (std::size_t c = 0; c < nc; ++c) {
+  // (3) Accumulate: force F on i and -F on j; torque r (F x n) on both (the contact point is
+  // at -r_i n from i and +r_j n from j).
+  GrainLoad* __restrict load = s.load.data();
+  std::uint32_t hi = s.hi;
+  std::size_t c = 0;
+#ifdef __AVX512F__
+  // Eight contacts at a time: transpose their six force components into one record each
+  // (F, F x n), then one fused multiply-add per grain with the scale (+-1, r).
+  const __m512d plus = _mm512_set1_pd(1.0), minus = _mm512_set1_pd(-1.0);
+  for (; c + 8 <= nc; c += 8) {
+    const __m512d fz = _mm512_loadu_pd(ofz + c), cz = _mm512_loadu_pd(ocz + c);
+    const __m512d component[8] = {_mm512_loadu_pd(ofx + c), _mm512_loadu_pd(ofy + c), fz, fz,
+                                  _mm512_loadu_pd(ocx + c), _mm512_loadu_pd(ocy + c), cz, cz};
+    __m512d record[8]; // (fx, fy, fz, -, cx, cy, cz, -); the padding lanes are never read
+    transpose8x8(component, record);
+    for (int k = 0; k < 8; ++k) {
+      const std::uint32_t i = cio[c + k], j = cjo[c + k];
+      double* li = load[i].f;
+      double* lj = load[j].f;
+      const __m512d scale_i = _mm512_mask_broadcastsd_pd(plus, 0xF0, _mm_load_sd(rad + i));
+      _mm512_store_pd(li, _mm512_fmadd_pd(record[k], scale_i, _mm512_load_pd(li)));
+      const __m512d scale_j = _mm512_mask_broadcastsd_pd(minus, 0xF0, _mm_load_sd(rad + j));
+      _mm512_store_pd(lj, _mm512_fmadd_pd(record[k], scale_j, _mm512_load_pd(lj)));
+      hi = std::max(hi, j + 1);
+    }
+  }
+#endif
+  for (; c < nc; ++c) {
     const std::uint32_t i = cio[c], j = cjo[c];
     const double ri = rad[i], rj = rad[j];
-    fxa[i] += ofx[c], fya[i] += ofy[c], fza[i] += ofz[c];
-    txa[i] -= ri * ocx[c], tya[i] -= ri * ocy[c], tza[i] -= ri * ocz[c];
-    if (j < end) {
-      fxa[j] -= ofx[c], fya[j] -= ofy[c], fza[j] -= ofz[c];
-      txa[j] -= rj * ocx[c], tya[j] -= rj * ocy[c], tza[j] -= rj * ocz[c];
-    } else {
-      s.fx[j] -= ofx[c], s.fy[j] -= ofy[c], s.fz[j] -= ofz[c];
-      s.tx[j] -= rj * ocx[c], s.ty[j] -= rj * ocy[c], s.tz[j] -= rj * ocz[c];
-      lo = std::min(lo, j), hi = std::max(hi, j + 1);
-    }
-    if constexpr (kPressure) {
+    GrainLoad& li = load[i];
+    GrainLoad& lj = load[j];
+    li.f[0] += ofx[c], li.f[1] += ofy[c], li.f[2] += ofz[c];
+    li.t[0] += ri * ocx[c], li.t[1] += ri * ocy[c], li.t[2] += ri * ocz[c];
+    lj.f[0] -= ofx[c], lj.f[1] -= ofy[c], lj.f[2] -= ofz[c];
+    lj.t[0] += rj * ocx[c], lj.t[1] += rj * ocy[c], lj.t[2] += rj * ocz[c];
+    hi = std::max(hi, j + 1);
+  }
+  if constexpr (kPressure) {
+    for (c = 0; c < nc; ++c) {
+      const std::uint32_t i = cio[c], j = cjo[c];
       const Species si = sp[i], sj = sp[j];
       const double dy = cdy[c], dz = cdz[c];
       if (si != sj && (si == big ? dz > 0 : dz < 0)) { // big grain above small grain
-        const double d = std::sqrt(squared_norm(cdx[c], dy, dz));
+        const double d = std::sqrt(squared_norm(cdx[c], dy, dz)), ri = rad[i];
         // Contact point r_i along -n from grain i; downward force on the small grain positive.
         const double py = y[i] - ri * dy / d, pz = z[i] - ri * dz / d;
         const double down = si == big ? ofz[c] : -ofz[c]; // ofz: force on grain i
@@ -211,7 +228,8 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
       }
     }
   }
-  s.lo = lo, s.hi = hi;
+  // Loads on grains past `end` belong to other threads; the owner adds them after the barrier.
+  s.lo = std::min(s.lo, end), s.hi = std::max(hi, end);
   s.dissipation += dissipation;
   s.elastic += elastic;
   s.max_overlap = max_overlap;

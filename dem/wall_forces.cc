@@ -2,6 +2,7 @@
 // Fine search against the base and the vertical walls, and grain-wall contact forces.
 // A grain near a joint of two segments or a convex corner sees the same closest point from
 // both segments; it gets one force, from the face if it touches one, else from the vertex.
+// The base plane needs no candidate list: one vector loop over the grains tests z < r.
 #include "contact_forces.h"
 
 #include <algorithm>
@@ -23,9 +24,9 @@ constexpr int kMaxTouches = 16;
 
 template <bool kEnergy>
 inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoefficients& c,
-                               bool base, double nx, double ny, double nz, double delta,
-                               double& fxi, double& fyi, double& fzi, double& txi, double& tyi,
-                               double& tzi, ThreadScratch& s) {
+                               double nx, double ny, double nz, double delta, double& fxi,
+                               double& fyi, double& fzi, double& txi, double& tyi, double& tzi,
+                               ThreadScratch& s) {
   const double r = g.radius[i];
   // Contact point velocity v - r w x n; the wall is at rest in the channel frame.
   const double ux = g.vx[i] - r * (g.wy[i] * nz - g.wz[i] * ny);
@@ -37,7 +38,7 @@ inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoef
   txi -= r * (ny * cfz - nz * cfy), tyi -= r * (nz * cfx - nx * cfz),
       tzi -= r * (nx * cfy - ny * cfx);
   s.max_overlap = std::max(s.max_overlap, delta / (2.0 * r));
-  if (!base) s.wall_push[g.species[i]] += cfy; // the push of side and end walls
+  s.wall_push[g.species[i]] += cfy; // the axial push of side and end walls
   ++s.wall_contacts;
   if constexpr (kEnergy) s.wall_force_x += cfx, s.elastic += 0.5 * c.k_n * delta * delta;
 }
@@ -62,15 +63,6 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
     int n_touch = 0;
     for (std::uint32_t k = c0; k < c1; ++k) {
       const int w = nl.wall_index[k];
-      if (w == kBaseWall) {
-        if (z < r) {
-          const double before = fzi;
-          apply_wall_contact<kEnergy>(g, i, coeff, true, 0.0, 0.0, 1.0, r - z, fxi, fyi, fzi, txi,
-                                      tyi, tzi, s);
-          s.base_force_z += fzi - before;
-        }
-        continue;
-      }
       const WallSegment& seg = segs[w];
       const double py = y - nl.wall_shift[k];
       double u = (x - seg.ax) * seg.tx + (py - seg.ay) * seg.ty;
@@ -97,15 +89,75 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
         if (shadowed) continue;
       }
       const double d = std::sqrt(t.d2), inv = 1.0 / d;
-      apply_wall_contact<kEnergy>(g, i, coeff, false, t.ex * inv, t.ey * inv, t.ez * inv, r - d,
-                                  fxi, fyi, fzi, txi, tyi, tzi, s);
+      apply_wall_contact<kEnergy>(g, i, coeff, t.ex * inv, t.ey * inv, t.ez * inv, r - d, fxi, fyi,
+                                  fzi, txi, tyi, tzi, s);
     }
-    g.fx[i] += fxi, g.fy[i] += fyi, g.fz[i] += fzi;
-    g.tx[i] += txi, g.ty[i] += tyi, g.tz[i] += tzi;
+    GrainLoad& l = s.load[i];
+    l.f[0] += fxi, l.f[1] += fyi, l.f[2] += fzi;
+    l.t[0] += txi, l.t[1] += tyi, l.t[2] += tzi;
   }
 }
 
+/// Base-plane contacts of grains [begin, end), added to the GrainStore's forces. Branch-free
+/// over all grains, in SIMD lanes: about a fifth of the bed touches the base, and a scalar pass
+/// over a candidate list cost more than testing every grain with contiguous loads.
+template <bool kEnergy>
+void base_kernel(GrainStore& g, const ContactTable& table, std::uint32_t begin, std::uint32_t end,
+                 ThreadScratch& s) {
+  const double* __restrict z = g.z.data();
+  const double* __restrict rad = g.radius.data();
+  const double* __restrict vx = g.vx.data();
+  const double* __restrict vy = g.vy.data();
+  const double* __restrict vz = g.vz.data();
+  const double* __restrict wx = g.wx.data();
+  const double* __restrict wy = g.wy.data();
+  const Species* __restrict sp = g.species.data();
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict fz = g.fz.data();
+  double* __restrict tx = g.tx.data();
+  double* __restrict ty = g.ty.data();
+  const ContactCoefficients c0 = table.wall[small], c1 = table.wall[big];
+  double dissipation = 0, elastic = 0, base_fx = 0, base_fz = 0, contacts = 0;
+  double max_overlap = s.max_overlap;
+#pragma omp simd reduction(+ : dissipation, elastic, base_fx, base_fz, contacts) \
+    reduction(max : max_overlap)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double r = rad[i], delta = r - z[i];
+    const bool touch = delta > 0;
+    const bool is_big = sp[i] == big;
+    const ContactCoefficients c{is_big ? c1.k_n : c0.k_n, is_big ? c1.c_n : c0.c_n,
+                                is_big ? c1.c_t : c0.c_t, is_big ? c1.mu : c0.mu};
+    // n = (0, 0, 1); contact point velocity v - r w x n.
+    double cfx, cfy, cfz, lost = 0;
+    contact_force<kEnergy>(c, touch ? delta : 0.0, 0.0, 0.0, 1.0, vx[i] - r * wy[i],
+                           vy[i] + r * wx[i], vz[i], cfx, cfy, cfz, &lost);
+    cfx = touch ? cfx : 0.0, cfy = touch ? cfy : 0.0, cfz = touch ? cfz : 0.0;
+    fx[i] += cfx, fy[i] += cfy, fz[i] += cfz;
+    tx[i] += r * cfy, ty[i] -= r * cfx; // -r n x F
+    base_fx += cfx, base_fz += cfz;
+    contacts += touch ? 1.0 : 0.0;
+    max_overlap = std::max(max_overlap, touch ? delta / (2.0 * r) : 0.0);
+    if constexpr (kEnergy) {
+      dissipation += touch ? lost : 0.0;
+      elastic += touch ? 0.5 * c.k_n * delta * delta : 0.0;
+    }
+  }
+  s.dissipation += dissipation, s.elastic += elastic, s.base_force_z += base_fz;
+  if constexpr (kEnergy) s.wall_force_x += base_fx; // the base moves with the channel
+  s.max_overlap = max_overlap;
+  s.wall_contacts += static_cast<std::uint64_t>(contacts);
+}
+
 } // namespace
+
+void compute_base_forces(GrainStore& g, const ContactTable& table, ForceFlags flags,
+                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch) {
+  if (flags.energy)
+    base_kernel<true>(g, table, begin, end, scratch);
+  else
+    base_kernel<false>(g, table, begin, end, scratch);
+}
 
 void compute_wall_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
                          const ChannelGeometry& geometry, ForceFlags flags, std::uint32_t begin,
