@@ -9,6 +9,7 @@ add_library(ratchet_dem
   grain_store.cc
   initial_state.cc
   integrator.cc
+  packed_state.cc
   interfacial_pressure.cc
   pair_forces.cc
   run.cc

@@ -9,6 +9,7 @@
 #include "contact_law.h"
 #include "grain_store.h"
 #include "neighbour_list.h"
+#include "packed_state.h"
 
 #include <cstdint>
 #include <vector>
@@ -58,6 +59,8 @@ struct ThreadScratch {
   std::vector<std::uint32_t> contact_i, contact_j;
   std::vector<std::int32_t> contact_type;
   std::vector<double> cdx, cdy, cdz, cfx, cfy, cfz, ccx, ccy, ccz;
+  // ... and its kinematics: v_i - v_j, r_i w_i + r_j w_j, r_i + r_j.
+  std::vector<double> cvx, cvy, cvz, cax, cay, caz, crs;
   void resize(std::size_t n);
   void clear_scratch(); ///< zero the loads on other threads' grains
 };
@@ -68,9 +71,9 @@ struct ForceFlags {
 };
 
 /// Pair forces for grains [begin, end) owned by the calling thread.
-void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                         bool periodic, ForceFlags flags, std::uint32_t begin, std::uint32_t end,
-                         ThreadScratch& scratch);
+void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                         const ContactTable& table, bool periodic, ForceFlags flags,
+                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch);
 
 /// Sidewall and end-wall forces for grains [begin, end), into the scratch loads; one force per
 /// touched wall feature.

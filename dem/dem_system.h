@@ -7,6 +7,7 @@
 #include "contact_law.h"
 #include "grain_store.h"
 #include "neighbour_list.h"
+#include "packed_state.h"
 #include "parameter_registry.h"
 #include "shaking.h"
 
@@ -107,6 +108,7 @@ private:
   ContactTable table_;
   GrainStore grains_;
   NeighbourList nl_;
+  PackedState packed_;
   BroadSearch search_;
   std::vector<ThreadScratch> scratch_;
   std::array<double, 2> axial_force_{0, 0};

@@ -36,8 +36,8 @@ int choose_threads(int requested, long long grains) {
 /// two passes, one sweep through memory), then, if `Drift`, x += dt v. Returns the largest
 /// squared displacement since the last list build (0 without drift).
 template <int Kicks, bool Drift>
-double kick_drift(GrainStore& g, const NeighbourList& nl, std::uint32_t b, std::uint32_t e,
-                  double h, double dt) {
+double kick_drift(GrainStore& g, const NeighbourList& nl, PackedState& packed, std::uint32_t b,
+                  std::uint32_t e, double h, double dt) {
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
   double* __restrict z = g.z.data();
@@ -73,6 +73,7 @@ double kick_drift(GrainStore& g, const NeighbourList& nl, std::uint32_t b, std::
       max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
     }
   }
+  packed.update(g, b, e, Drift);
   return max_d2;
 }
 
@@ -142,6 +143,7 @@ void DemSystem::rebuild_team() {
   {
     for (auto& s : scratch_)
       if (s.load.size() != grains_.size()) s.resize(grains_.size());
+    packed_.fill(grains_);
     times_.broad_search += seconds_since(t0);
   }
 }
@@ -180,7 +182,7 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
     GrainStore& g = grains_;
     {
       const auto t0 = Clock::now();
-      displacement[t] = kick_drift<1, true>(g, nl_, nl_.split[t], nl_.split[t + 1], h, dt);
+      displacement[t] = kick_drift<1, true>(g, nl_, packed_, nl_.split[t], nl_.split[t + 1], h, dt);
       if (t == 0) times_.integration += seconds_since(t0);
     }
     for (std::uint64_t k = 0; k < n; ++k) {
@@ -201,13 +203,13 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
       const bool last = k + 1 == n;
       double body = 0;
       if (f.energy || last) {
-        kick_drift<1, false>(g, nl_, b, e, h, dt);
+        kick_drift<1, false>(g, nl_, packed_, b, e, h, dt);
         if (f.energy)
           for (std::uint32_t i = b; i < e; ++i)
             body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
-        max_d2 = last ? 0 : kick_drift<1, true>(g, nl_, b, e, h, dt);
+        max_d2 = last ? 0 : kick_drift<1, true>(g, nl_, packed_, b, e, h, dt);
       } else {
-        max_d2 = kick_drift<2, true>(g, nl_, b, e, h, dt);
+        max_d2 = kick_drift<2, true>(g, nl_, packed_, b, e, h, dt);
       }
       displacement[t] = max_d2;
       if (f.energy) {
@@ -240,7 +242,7 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
   s.pair_contacts = s.wall_contacts = 0;
   s.interface.clear();
   const auto t0 = Clock::now();
-  compute_pair_forces(g, nl_, table_, geometry_.periodic(), flags, b, e, s);
+  compute_pair_forces(g, nl_, packed_, table_, geometry_.periodic(), flags, b, e, s);
   const auto t1 = Clock::now();
   compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
   {

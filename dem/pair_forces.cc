@@ -38,12 +38,8 @@ inline double squared_norm(double dx, double dy, double dz) {
 /// Fine search over the candidates [k0, k1) of the flat list: writes the contacts (pair, type,
 /// separation x_i - x_j) to the scratch buffers and returns their number.
 template <bool kPeriodic>
-std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::size_t k0,
-                          std::size_t k1, ThreadScratch& s) {
-  const double* __restrict x = g.x.data();
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
+std::size_t find_contacts(const NeighbourList& nl, const PackedPosition* __restrict at,
+                          std::size_t k0, std::size_t k1, ThreadScratch& s) {
   const std::int32_t* __restrict sp = nl.species.data();
   const std::uint32_t* __restrict pi = nl.pair_i.data();
   const std::uint32_t* __restrict pj = nl.pair_j.data();
@@ -56,19 +52,23 @@ std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::siz
   double* __restrict cdz = s.cdz.data();
   std::size_t nc = 0, k = k0;
 #ifdef __AVX512F__
+  const double* packed = &at->x;
   // Eight candidates at a time; the contacts among them are packed by compress.
   for (; k < k1; k += 8) {
     const __mmask8 live = k1 - k >= 8 ? 0xFF : static_cast<__mmask8>((1u << (k1 - k)) - 1);
     const __m256i vi = _mm256_maskz_loadu_epi32(live, pi + k);
     const __m256i vj = _mm256_maskz_loadu_epi32(live, pj + k);
-    auto gather = [&](const double* base, __m256i idx) {
-      return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), live, idx, base, 8);
-    };
-    const __m512d dx = _mm512_sub_pd(gather(x, vi), gather(x, vj));
-    __m512d dy = _mm512_sub_pd(gather(y, vi), gather(y, vj));
+    alignas(32) std::uint32_t ii[8], jj[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ii), vi);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(jj), vj);
+    __m512d at_i[4], at_j[4]; // x, y, z, r
+    load_records4(packed, ii, at_i);
+    load_records4(packed, jj, at_j);
+    const __m512d dx = _mm512_sub_pd(at_i[0], at_j[0]);
+    __m512d dy = _mm512_sub_pd(at_i[1], at_j[1]);
     if constexpr (kPeriodic) dy = _mm512_sub_pd(dy, _mm512_maskz_loadu_pd(live, shift + k));
-    const __m512d dz = _mm512_sub_pd(gather(z, vi), gather(z, vj));
-    const __m512d rs = _mm512_add_pd(gather(rad, vi), gather(rad, vj));
+    const __m512d dz = _mm512_sub_pd(at_i[2], at_j[2]);
+    const __m512d rs = _mm512_add_pd(at_i[3], at_j[3]);
     const __m512d d2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
     const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
     const __m256i type =
@@ -92,9 +92,9 @@ std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::siz
   // mispredicted often: a large fraction of the candidates touch).
   for (; k < k1; ++k) {
     const std::uint32_t i = pi[k], j = pj[k];
-    const double dx = x[i] - x[j], dz = z[i] - z[j];
-    const double dy = kPeriodic ? y[i] - y[j] - shift[k] : y[i] - y[j];
-    const double rs = rad[i] + rad[j];
+    const double dx = at[i].x - at[j].x, dz = at[i].z - at[j].z;
+    const double dy = kPeriodic ? at[i].y - at[j].y - shift[k] : at[i].y - at[j].y;
+    const double rs = at[i].r + at[j].r;
     cio[nc] = i, cjo[nc] = j, cto[nc] = sp[i] + sp[j];
     cdx[nc] = dx, cdy[nc] = dy, cdz[nc] = dz;
     nc += dx * dx + dy * dy + dz * dz < rs * rs;
@@ -109,8 +109,9 @@ std::size_t find_contacts(const GrainStore& g, const NeighbourList& nl, std::siz
 /// (and, on sampling steps, the big-on-small interface contacts). Grains at or past `end`
 /// belong to other threads: their forces go to the scratch buffer.
 template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                std::uint32_t begin, std::uint32_t block_end, std::uint32_t end, ThreadScratch& s) {
+void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                const ContactTable& table, std::uint32_t begin, std::uint32_t block_end,
+                std::uint32_t end, ThreadScratch& s) {
   const double* __restrict y = g.y.data();
   const double* __restrict z = g.z.data();
   const double* __restrict rad = g.radius.data();
@@ -124,7 +125,8 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
     s.contact_type.resize(candidates + 8);
     for (auto* v : {&s.cdx, &s.cdy, &s.cdz}) v->resize(candidates + 8);
   }
-  const std::size_t nc = find_contacts<kPeriodic>(g, nl, start[begin], start[block_end], s);
+  const std::size_t nc =
+      find_contacts<kPeriodic>(nl, packed.position.data(), start[begin], start[block_end], s);
   const std::uint32_t* __restrict cio = s.contact_i.data();
   const std::uint32_t* __restrict cjo = s.contact_j.data();
   const std::int32_t* __restrict cto = s.contact_type.data();
@@ -132,14 +134,46 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
   const double* __restrict cdy = s.cdy.data();
   const double* __restrict cdz = s.cdz.data();
   for (auto* v : {&s.cfx, &s.cfy, &s.cfz, &s.ccx, &s.ccy, &s.ccz}) v->resize(nc);
+  for (auto* v : {&s.cvx, &s.cvy, &s.cvz, &s.cax, &s.cay, &s.caz, &s.crs}) v->resize(nc);
 
-  // (2) Contact law, vectorised over contacts.
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-  const double* __restrict wx = g.wx.data();
-  const double* __restrict wy = g.wy.data();
-  const double* __restrict wz = g.wz.data();
+  // (2a) Kinematics of each contact: relative velocity v_i - v_j, the sum r_i w_i + r_j w_j
+  // (the contact point's rotational velocity is minus its cross product with n), r_i + r_j.
+  double* __restrict cvx = s.cvx.data();
+  double* __restrict cvy = s.cvy.data();
+  double* __restrict cvz = s.cvz.data();
+  double* __restrict cax = s.cax.data();
+  double* __restrict cay = s.cay.data();
+  double* __restrict caz = s.caz.data();
+  double* __restrict crs = s.crs.data();
+  const PackedMotion* __restrict motion = packed.motion.data();
+  std::size_t c0 = 0;
+#ifdef __AVX512F__
+  // Eight contacts at a time: eight records per side, transposed to component vectors.
+  for (; c0 + 8 <= nc; c0 += 8) {
+    __m512d record_i[8], record_j[8], mi[8], mj[8]; // vx, vy, vz, wx, wy, wz, r, -
+    for (int k = 0; k < 8; ++k) {
+      record_i[k] = _mm512_load_pd(&motion[cio[c0 + k]].vx);
+      record_j[k] = _mm512_load_pd(&motion[cjo[c0 + k]].vx);
+    }
+    transpose8x8(record_i, mi);
+    transpose8x8(record_j, mj);
+    _mm512_storeu_pd(cvx + c0, _mm512_sub_pd(mi[0], mj[0]));
+    _mm512_storeu_pd(cvy + c0, _mm512_sub_pd(mi[1], mj[1]));
+    _mm512_storeu_pd(cvz + c0, _mm512_sub_pd(mi[2], mj[2]));
+    _mm512_storeu_pd(cax + c0, _mm512_fmadd_pd(mi[6], mi[3], _mm512_mul_pd(mj[6], mj[3])));
+    _mm512_storeu_pd(cay + c0, _mm512_fmadd_pd(mi[6], mi[4], _mm512_mul_pd(mj[6], mj[4])));
+    _mm512_storeu_pd(caz + c0, _mm512_fmadd_pd(mi[6], mi[5], _mm512_mul_pd(mj[6], mj[5])));
+    _mm512_storeu_pd(crs + c0, _mm512_add_pd(mi[6], mj[6]));
+  }
+#endif
+  for (std::size_t c = c0; c < nc; ++c) {
+    const PackedMotion &a = motion[cio[c]], &b = motion[cjo[c]];
+    cvx[c] = a.vx - b.vx, cvy[c] = a.vy - b.vy, cvz[c] = a.vz - b.vz;
+    cax[c] = a.r * a.wx + b.r * b.wx, cay[c] = a.r * a.wy + b.r * b.wy;
+    caz[c] = a.r * a.wz + b.r * b.wz, crs[c] = a.r + b.r;
+  }
+
+  // (2b) Contact law, vectorised over contacts.
   double* __restrict ofx = s.cfx.data();
   double* __restrict ofy = s.cfy.data();
   double* __restrict ofz = s.cfz.data();
@@ -155,18 +189,15 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
   double dissipation = 0, elastic = 0, max_overlap = s.max_overlap;
 #pragma omp simd reduction(+ : dissipation, elastic) reduction(max : max_overlap)
   for (std::size_t c = 0; c < nc; ++c) {
-    const std::uint32_t i = cio[c], j = cjo[c];
     const double dx = cdx[c], dy = cdy[c], dz = cdz[c];
-    const double ri = rad[i], rj = rad[j];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), inv = 1.0 / d;
-    const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = ri + rj - d;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv, delta = crs[c] - d;
     const int type = cto[c];
     auto pick = [type](const double* v) { return type == 0 ? v[0] : type == 1 ? v[1] : v[2]; };
-    const double ax = ri * wx[i] + rj * wx[j], ay = ri * wy[i] + rj * wy[j],
-                 az = ri * wz[i] + rj * wz[j];
-    const double ux = vx[i] - vx[j] - (ay * nz - az * ny);
-    const double uy = vy[i] - vy[j] - (az * nx - ax * nz);
-    const double uz = vz[i] - vz[j] - (ax * ny - ay * nx);
+    const double ax = cax[c], ay = cay[c], az = caz[c];
+    const double ux = cvx[c] - (ay * nz - az * ny);
+    const double uy = cvy[c] - (az * nx - ax * nz);
+    const double uz = cvz[c] - (ax * ny - ay * nx);
     double fx, fy, fz;
     const ContactCoefficients coefficients{pick(kn), pick(cn), pick(ct), pick(mu)};
     contact_force<kEnergy>(coefficients, delta, nx, ny, nz, ux, uy, uz, fx, fy, fz, &dissipation);
@@ -239,31 +270,34 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const ContactTable& tabl
 /// Grains in blocks, which bounds the per-contact buffers (blocks of 64 to 1,024 grains ran
 /// at the same speed; one block per thread range measured about 2 % slower, within noise).
 template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                 std::uint32_t begin, std::uint32_t end, ThreadScratch& s) {
+void pair_kernel(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                 const ContactTable& table, std::uint32_t begin, std::uint32_t end,
+                 ThreadScratch& s) {
   constexpr std::uint32_t kBlock = 256;
   for (std::uint32_t b = begin; b < end; b += kBlock)
-    pair_block<kPeriodic, kEnergy, kPressure>(g, nl, table, b, std::min(end, b + kBlock), end, s);
+    pair_block<kPeriodic, kEnergy, kPressure>(g, nl, packed, table, b, std::min(end, b + kBlock),
+                                              end, s);
 }
 
 template <bool kPeriodic>
-void dispatch_flags(GrainStore& g, const NeighbourList& nl, const ContactTable& t, ForceFlags f,
-                    std::uint32_t b, std::uint32_t e, ThreadScratch& s) {
-  if (f.energy && f.pressure) return pair_kernel<kPeriodic, true, true>(g, nl, t, b, e, s);
-  if (f.energy) return pair_kernel<kPeriodic, true, false>(g, nl, t, b, e, s);
-  if (f.pressure) return pair_kernel<kPeriodic, false, true>(g, nl, t, b, e, s);
-  pair_kernel<kPeriodic, false, false>(g, nl, t, b, e, s);
+void dispatch_flags(GrainStore& g, const NeighbourList& nl, const PackedState& p,
+                    const ContactTable& t, ForceFlags f, std::uint32_t b, std::uint32_t e,
+                    ThreadScratch& s) {
+  if (f.energy && f.pressure) return pair_kernel<kPeriodic, true, true>(g, nl, p, t, b, e, s);
+  if (f.energy) return pair_kernel<kPeriodic, true, false>(g, nl, p, t, b, e, s);
+  if (f.pressure) return pair_kernel<kPeriodic, false, true>(g, nl, p, t, b, e, s);
+  pair_kernel<kPeriodic, false, false>(g, nl, p, t, b, e, s);
 }
 
 } // namespace
 
-void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                         bool periodic, ForceFlags flags, std::uint32_t begin, std::uint32_t end,
-                         ThreadScratch& scratch) {
+void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                         const ContactTable& table, bool periodic, ForceFlags flags,
+                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch) {
   if (periodic)
-    dispatch_flags<true>(g, nl, table, flags, begin, end, scratch);
+    dispatch_flags<true>(g, nl, packed, table, flags, begin, end, scratch);
   else
-    dispatch_flags<false>(g, nl, table, flags, begin, end, scratch);
+    dispatch_flags<false>(g, nl, packed, table, flags, begin, end, scratch);
 }
 
 } // namespace ratchet::dem

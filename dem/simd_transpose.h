@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// 8 x 8 transpose of doubles in AVX-512 registers: between one vector per component of eight
-// grains (or contacts) and one 64-byte record per grain, such as GrainLoad.
+// Transposes of doubles in AVX-512 registers, between one vector per component of eight grains
+// (or contacts) and one record per grain: 64-byte records such as GrainLoad, and 32-byte
+// (x, y, z, r) records such as PackedPosition. Loads and shuffles instead of gathers, which
+// cost about one cycle per element on AMD Zen 5.
 
 #ifdef __AVX512F__
+#include <cstdint>
 #include <immintrin.h>
 
 namespace ratchet::dem {
@@ -31,6 +34,41 @@ inline void transpose8x8(const __m512d in[8], __m512d out[8]) {
   for (int k = 0; k < 4; ++k) {
     out[k] = _mm512_shuffle_f64x2(quad[k], quad[4 + k], 0x44);
     out[k + 4] = _mm512_shuffle_f64x2(quad[k], quad[4 + k], 0xEE);
+  }
+}
+
+/// The four components of the 32-byte records base + 4 idx[k], k < 8, as four vectors.
+inline void load_records4(const double* base, const std::uint32_t idx[8], __m512d out[4]) {
+  __m512d two[4]; // two[k] = (record k | record k + 4)
+  for (int k = 0; k < 4; ++k)
+    two[k] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(base + 4 * idx[k])),
+                                _mm256_load_pd(base + 4 * idx[k + 4]), 1);
+  const __m512d ac01 = _mm512_unpacklo_pd(two[0], two[1]); // a0 a1 c0 c1 | a4 a5 c4 c5
+  const __m512d bd01 = _mm512_unpackhi_pd(two[0], two[1]);
+  const __m512d ac23 = _mm512_unpacklo_pd(two[2], two[3]);
+  const __m512d bd23 = _mm512_unpackhi_pd(two[2], two[3]);
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  out[0] = _mm512_permutex2var_pd(ac01, first, ac23);
+  out[1] = _mm512_permutex2var_pd(bd01, first, bd23);
+  out[2] = _mm512_permutex2var_pd(ac01, second, ac23);
+  out[3] = _mm512_permutex2var_pd(bd01, second, bd23);
+}
+
+/// The inverse: four component vectors of eight grains to the records base + 4 k, k < 8.
+inline void store_records4(const __m512d in[4], double* base) {
+  const __m512d ab02 = _mm512_unpacklo_pd(in[0], in[1]); // a0 b0 | a2 b2 | a4 b4 | a6 b6
+  const __m512d ab13 = _mm512_unpackhi_pd(in[0], in[1]);
+  const __m512d cd02 = _mm512_unpacklo_pd(in[2], in[3]);
+  const __m512d cd13 = _mm512_unpackhi_pd(in[2], in[3]);
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512d two[4] = {
+      _mm512_permutex2var_pd(ab02, first, cd02), _mm512_permutex2var_pd(ab13, first, cd13),
+      _mm512_permutex2var_pd(ab02, second, cd02), _mm512_permutex2var_pd(ab13, second, cd13)};
+  for (int k = 0; k < 4; ++k) {
+    _mm256_store_pd(base + 4 * k, _mm512_castpd512_pd256(two[k]));
+    _mm256_store_pd(base + 4 * (k + 4), _mm512_extractf64x4_pd(two[k], 1));
   }
 }
 
