@@ -32,14 +32,6 @@ struct InterfaceContact {
   double force_down; ///< vertical force of the big grain on the small one, downward positive
 };
 
-/// Contact force and torque on one grain, interleaved in one cache line: a contact updates
-/// each of its grains with one vector read-modify-write (six separate arrays took twelve
-/// scalar ones, the largest cost of the pair kernel).
-struct alignas(64) GrainLoad {
-  double f[4]; ///< force x, y, z; the fourth lane is padding
-  double t[4]; ///< torque x, y, z; the fourth lane is padding
-};
-
 /// Per-thread accumulators, including the forces on other threads' grains.
 struct ThreadScratch {
   /// Contact loads by grain index. The thread's own range is moved into the GrainStore (and
@@ -77,12 +69,14 @@ void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const PackedSta
 
 /// Sidewall and end-wall forces for grains [begin, end), into the scratch loads; one force per
 /// touched wall feature.
-void compute_wall_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                         const ChannelGeometry& geometry, ForceFlags flags, std::uint32_t begin,
-                         std::uint32_t end, ThreadScratch& scratch);
+void compute_wall_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                         const ContactTable& table, const ChannelGeometry& geometry,
+                         ForceFlags flags, std::uint32_t begin, std::uint32_t end,
+                         ThreadScratch& scratch);
 
-/// Base-plane forces for grains [begin, end), added to the GrainStore's forces and torques.
-void compute_base_forces(GrainStore& g, const ContactTable& table, ForceFlags flags,
-                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch);
+/// Base-plane forces of the first n grains of a chunk (species from `species`, indexed like
+/// the chunk), added to its forces and torques.
+void compute_base_forces(StateChunk& chunk, std::size_t n, const Species* species,
+                         const ContactTable& table, ForceFlags flags, ThreadScratch& scratch);
 
 } // namespace ratchet::dem

@@ -38,6 +38,12 @@ struct StageTimes {
   double broad_search = 0, pair_forces = 0, wall_forces = 0, integration = 0;
 };
 
+/// What the end of a step reports back to the time loop.
+struct FinishResult {
+  double max_d2 = 0;     ///< largest squared displacement since the last list build
+  double body_power = 0; ///< power of the extra axial body force, after the first kick
+};
+
 class DemSystem {
 public:
   DemSystem(const SpeciesParameters& species, const ContactParameters& contact,
@@ -98,9 +104,12 @@ public:
   const StageTimes& stage_times() const { return times_; }
 
 private:
-  void rebuild_team();                                            ///< by every thread of a team
-  void force_phase(int thread, double at_time, ForceFlags flags); ///< own range, to scratch
-  void reduce_phase(int thread);                                  ///< add other threads' scratch
+  void rebuild_team();                            ///< by every thread of a team
+  void force_phase(int thread, ForceFlags flags); ///< contact loads of the own range
+  void reduce_phase(int thread);                  ///< add other threads' scratch
+  /// Total forces, then kicks: 0 (forces only), 1 (closing half kick, the last step) or 2
+  /// (closing and opening half kicks, and the drift); the GrainStore is updated unless 2.
+  FinishResult finish_phase(int thread, double at_time, ForceFlags flags, int kicks);
   void remove_lost_grains();
 
   SpeciesParameters species_;

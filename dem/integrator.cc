@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Velocity-Verlet time integration and the force pipeline of one step.
+// Velocity-Verlet time integration and the force pipeline of one step. Inside advance() the
+// state lives in the PackedState (see packed_state.h); the GrainStore is updated at the end.
 #include "dem_system.h"
 #include "simd_transpose.h"
 
@@ -31,13 +32,11 @@ int choose_threads(int requested, long long grains) {
 #endif
 }
 
-/// Velocity-Verlet kicks and drift of grains [b, e): `Kicks` half kicks v += h F/m (two fuse
-/// the closing half kick of one step with the opening one of the next: the same arithmetic as
-/// two passes, one sweep through memory), then, if `Drift`, x += dt v. Returns the largest
-/// squared displacement since the last list build (0 without drift).
-template <int Kicks, bool Drift>
-double kick_drift(GrainStore& g, const NeighbourList& nl, PackedState& packed, std::uint32_t b,
-                  std::uint32_t e, double h, double dt) {
+/// The opening half kick v += h F/m and drift x += dt v of grains [b, e) on the GrainStore,
+/// which holds the forces of the last evaluation; then the grains are packed for the time
+/// loop. Returns the largest squared displacement since the last list build.
+double opening_kick_drift(GrainStore& g, const NeighbourList& nl, PackedState& packed,
+                          std::uint32_t b, std::uint32_t e, double h, double dt) {
   double* __restrict x = g.x.data();
   double* __restrict y = g.y.data();
   double* __restrict z = g.z.data();
@@ -63,18 +62,109 @@ double kick_drift(GrainStore& g, const NeighbourList& nl, PackedState& packed, s
 #pragma omp simd reduction(max : max_d2)
   for (std::size_t i = b; i < e; ++i) {
     const double im = inv_m[i], ii = inv_i[i];
+    vx[i] += h * fx[i] * im, vy[i] += h * fy[i] * im, vz[i] += h * fz[i] * im;
+    wx[i] += h * tx[i] * ii, wy[i] += h * ty[i] * ii, wz[i] += h * tz[i] * ii;
+    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+    const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  }
+  packed.update(g, b, e, true);
+  return max_d2;
+}
+
+/// What the end of a step needs besides the state.
+struct StepConstants {
+  double frame_acc;      ///< inertial acceleration along x (channel frame)
+  double axial[2];       ///< extra axial body force per unit mass, per species
+  double gravity, h, dt; ///< h = dt / 2
+};
+
+/// The end of a step for grains [b, e), on chunks of the packed state: the contact loads
+/// (this thread's, with the other threads' already added) plus base contacts and body forces
+/// give the total force; then `Kicks` half kicks v += h F/m (two fuse the closing half kick of
+/// one step with the opening one of the next) and, if `Drift`, x += dt v. With `Store`, the
+/// forces and the state also go back to the GrainStore.
+template <int Kicks, bool Drift, bool Store, bool kEnergy>
+FinishResult finish(GrainStore& g, const NeighbourList& nl, PackedState& packed,
+                    const ContactTable& table, ForceFlags flags, const StepConstants& c,
+                    std::size_t b, std::size_t e, ThreadScratch& s) {
+  FinishResult result;
+  StateChunk chunk;
+  for (std::size_t cb = b; cb < e; cb += StateChunk::kSize) {
+    const std::size_t n = std::min(StateChunk::kSize, e - cb);
+    chunk.unpack(packed, s.load.data(), cb, n);
+    const Species* __restrict sp = g.species.data() + cb;
+    compute_base_forces(chunk, n, sp, table, flags, s);
+    const double* __restrict mass = g.mass.data() + cb;
+    const double* __restrict inv_m = g.inv_mass.data() + cb;
+    const double* __restrict inv_i = g.inv_inertia.data() + cb;
+    double* __restrict fx = chunk.fx;
+    double* __restrict fy = chunk.fy;
+    double* __restrict fz = chunk.fz;
+    double* __restrict tx = chunk.tx;
+    double* __restrict ty = chunk.ty;
+    double* __restrict tz = chunk.tz;
+    double* __restrict vx = chunk.vx;
+    double* __restrict vy = chunk.vy;
+    double* __restrict vz = chunk.vz;
+    double* __restrict wx = chunk.wx;
+    double* __restrict wy = chunk.wy;
+    double* __restrict wz = chunk.wz;
+    // Body forces: inertial (channel frame), the extra axial force per species, gravity.
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      fx[i] += mass[i] * c.frame_acc;
+      fy[i] += mass[i] * (sp[i] == big ? c.axial[big] : c.axial[small]);
+      fz[i] -= mass[i] * c.gravity;
+    }
+    if constexpr (Store) {
+      for (std::size_t i = 0; i < n; ++i) {
+        g.fx[cb + i] = fx[i], g.fy[cb + i] = fy[i], g.fz[cb + i] = fz[i];
+        g.tx[cb + i] = tx[i], g.ty[cb + i] = ty[i], g.tz[cb + i] = tz[i];
+      }
+    }
     for (int k = 0; k < Kicks; ++k) {
-      vx[i] += h * fx[i] * im, vy[i] += h * fy[i] * im, vz[i] += h * fz[i] * im;
-      wx[i] += h * tx[i] * ii, wy[i] += h * ty[i] * ii, wz[i] += h * tz[i] * ii;
+      const double h = c.h;
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) {
+        vx[i] += h * fx[i] * inv_m[i], vy[i] += h * fy[i] * inv_m[i], vz[i] += h * fz[i] * inv_m[i];
+        wx[i] += h * tx[i] * inv_i[i], wy[i] += h * ty[i] * inv_i[i], wz[i] += h * tz[i] * inv_i[i];
+      }
+      if (kEnergy && k == 0) {
+        double body = 0;
+#pragma omp simd reduction(+ : body)
+        for (std::size_t i = 0; i < n; ++i)
+          body += mass[i] * (sp[i] == big ? c.axial[big] : c.axial[small]) * vy[i];
+        result.body_power += body;
+      }
     }
     if constexpr (Drift) {
-      x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
-      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
-      max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+      double* __restrict x = chunk.x;
+      double* __restrict y = chunk.y;
+      double* __restrict z = chunk.z;
+      const double* __restrict x0 = nl.x0.data() + cb;
+      const double* __restrict y0 = nl.y0.data() + cb;
+      const double* __restrict z0 = nl.z0.data() + cb;
+      const double dt = c.dt;
+      double max_d2 = result.max_d2;
+#pragma omp simd reduction(max : max_d2)
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+        const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+        max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+      }
+      result.max_d2 = max_d2;
+    }
+    if constexpr (Kicks > 0) chunk.pack(packed, cb, n, Drift);
+    if constexpr (Store && Kicks > 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        g.x[cb + i] = chunk.x[i], g.y[cb + i] = chunk.y[i], g.z[cb + i] = chunk.z[i];
+        g.vx[cb + i] = vx[i], g.vy[cb + i] = vy[i], g.vz[cb + i] = vz[i];
+        g.wx[cb + i] = wx[i], g.wy[cb + i] = wy[i], g.wz[cb + i] = wz[i];
+      }
     }
   }
-  packed.update(g, b, e, Drift);
-  return max_d2;
+  return result;
 }
 
 int thread_id() {
@@ -158,9 +248,10 @@ void DemSystem::evaluate_forces(ForceFlags flags) {
 #pragma omp parallel num_threads(threads_)
   {
     const int t = thread_id();
-    force_phase(t, time, flags);
+    force_phase(t, flags);
 #pragma omp barrier
     reduce_phase(t);
+    finish_phase(t, time, flags, 0);
   }
 }
 
@@ -182,42 +273,36 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
     GrainStore& g = grains_;
     {
       const auto t0 = Clock::now();
-      displacement[t] = kick_drift<1, true>(g, nl_, packed_, nl_.split[t], nl_.split[t + 1], h, dt);
+      displacement[t] = opening_kick_drift(g, nl_, packed_, nl_.split[t], nl_.split[t + 1], h, dt);
       if (t == 0) times_.integration += seconds_since(t0);
     }
     for (std::uint64_t k = 0; k < n; ++k) {
 #pragma omp barrier
       double max_d2 = 0;
       for (double d : displacement) max_d2 = std::max(max_d2, d);
-      if (max_d2 > threshold) rebuild_team(); // same decision on every thread
+      if (max_d2 > threshold) { // same decision on every thread
+        packed_.store(g, nl_.split[t], nl_.split[t + 1]);
+#pragma omp barrier
+        rebuild_team();
+      }
       ForceFlags f = flags;
       f.pressure = pressure_on_last && k + 1 == n;
       const double tk = t_begin + static_cast<double>(k + 1) * dt;
-      force_phase(t, tk, f);
+      force_phase(t, f);
 #pragma omp barrier
       const auto t1 = Clock::now();
       reduce_phase(t);
       // Closing half kick of this step and, unless it is the last, the opening half kick and
       // drift of the next.
-      const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
-      const bool last = k + 1 == n;
-      double body = 0;
-      if (f.energy || last) {
-        kick_drift<1, false>(g, nl_, packed_, b, e, h, dt);
-        if (f.energy)
-          for (std::uint32_t i = b; i < e; ++i)
-            body += g.mass[i] * axial_force_[g.species[i]] * g.vy[i];
-        max_d2 = last ? 0 : kick_drift<1, true>(g, nl_, packed_, b, e, h, dt);
-      } else {
-        max_d2 = kick_drift<2, true>(g, nl_, packed_, b, e, h, dt);
-      }
+      const FinishResult r = finish_phase(t, tk, f, k + 1 == n ? 1 : 2);
+      max_d2 = r.max_d2;
       displacement[t] = max_d2;
       if (f.energy) {
         // Lab-frame energy flows of this step, rectangle rule at the force evaluation time.
         const ThreadScratch& s = scratch_[t];
         partial[t].dissipated += dt * s.dissipation;
         partial[t].wall_work += dt * drive.velocity(tk - drive_start) * s.wall_force_x;
-        partial[t].body_work += dt * body;
+        partial[t].body_work += dt * r.body_power;
       }
       if (t == 0) times_.integration += seconds_since(t1);
     }
@@ -232,10 +317,9 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
   }
 }
 
-void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
+void DemSystem::force_phase(int t, ForceFlags flags) {
   GrainStore& g = grains_;
   const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
-  const double frame_acc = drive.frame_acceleration(at_time - drive_start);
   ThreadScratch& s = scratch_[t];
   s.clear_scratch();
   s.dissipation = s.elastic = s.wall_force_x = s.base_force_z = 0;
@@ -244,55 +328,7 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
   const auto t0 = Clock::now();
   compute_pair_forces(g, nl_, packed_, table_, geometry_.periodic(), flags, b, e, s);
   const auto t1 = Clock::now();
-  compute_wall_forces(g, nl_, table_, geometry_, flags, b, e, s);
-  {
-    // Contact loads plus the body forces: inertial (channel frame), the extra axial force per
-    // species, gravity.
-    double* __restrict fx = g.fx.data();
-    double* __restrict fy = g.fy.data();
-    double* __restrict fz = g.fz.data();
-    double* __restrict tx = g.tx.data();
-    double* __restrict ty = g.ty.data();
-    double* __restrict tz = g.tz.data();
-    const double* __restrict mass = g.mass.data();
-    const Species* __restrict sp = g.species.data();
-    GrainLoad* __restrict load = s.load.data();
-    const double a_small = axial_force_[small], a_big = axial_force_[big], grav = gravity;
-    std::size_t i = b;
-#ifdef __AVX512F__
-    // Eight grains at a time: their records transposed to one vector per component.
-    for (; i + 8 <= e; i += 8) {
-      __m512d record[8], component[8];
-      for (int k = 0; k < 8; ++k) {
-        record[k] = _mm512_load_pd(load[i + k].f);
-        _mm512_store_pd(load[i + k].f, _mm512_setzero_pd());
-      }
-      transpose8x8(record, component);
-      const __m512d m = _mm512_loadu_pd(mass + i);
-      const __m512i species =
-          _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(sp + i)));
-      const __mmask8 is_big = _mm512_cmpeq_epi64_mask(species, _mm512_set1_epi64(big));
-      const __m512d axial =
-          _mm512_mask_blend_pd(is_big, _mm512_set1_pd(a_small), _mm512_set1_pd(a_big));
-      _mm512_storeu_pd(fx + i, _mm512_fmadd_pd(m, _mm512_set1_pd(frame_acc), component[0]));
-      _mm512_storeu_pd(fy + i, _mm512_fmadd_pd(m, axial, component[1]));
-      _mm512_storeu_pd(fz + i, _mm512_fnmadd_pd(m, _mm512_set1_pd(grav), component[2]));
-      _mm512_storeu_pd(tx + i, component[4]);
-      _mm512_storeu_pd(ty + i, component[5]);
-      _mm512_storeu_pd(tz + i, component[6]);
-    }
-#endif
-    for (; i < e; ++i) {
-      const double m = mass[i];
-      GrainLoad& l = load[i];
-      fx[i] = m * frame_acc + l.f[0];
-      fy[i] = m * (sp[i] == big ? a_big : a_small) + l.f[1];
-      fz[i] = l.f[2] - m * grav;
-      tx[i] = l.t[0], ty[i] = l.t[1], tz[i] = l.t[2];
-      l = GrainLoad{};
-    }
-  }
-  compute_base_forces(g, table_, flags, b, e, s);
+  compute_wall_forces(g, nl_, packed_, table_, geometry_, flags, b, e, s);
   if (t == 0) {
     times_.pair_forces += std::chrono::duration<double>(t1 - t0).count();
     times_.wall_forces += seconds_since(t1);
@@ -300,19 +336,38 @@ void DemSystem::force_phase(int t, double at_time, ForceFlags flags) {
 }
 
 void DemSystem::reduce_phase(int t) {
-  // Add the forces other threads put on this thread's grains, in thread order.
-  GrainStore& g = grains_;
+  // Add the loads other threads put on this thread's grains to its own, in thread order.
   const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+  GrainLoad* __restrict own = scratch_[t].load.data();
   for (int u = 0; u < threads_; ++u) {
     if (u == t) continue;
     const ThreadScratch& o = scratch_[u];
     const std::uint32_t lo = std::max(o.lo, b), hi = std::min(o.hi, e);
-    for (std::size_t i = lo; i < hi; ++i) {
-      const GrainLoad& l = o.load[i];
-      g.fx[i] += l.f[0], g.fy[i] += l.f[1], g.fz[i] += l.f[2];
-      g.tx[i] += l.t[0], g.ty[i] += l.t[1], g.tz[i] += l.t[2];
-    }
+    for (std::size_t i = lo; i < hi; ++i)
+      for (int k = 0; k < 3; ++k) own[i].f[k] += o.load[i].f[k], own[i].t[k] += o.load[i].t[k];
   }
+}
+
+FinishResult DemSystem::finish_phase(int t, double at_time, ForceFlags flags, int kicks) {
+  const std::uint32_t b = nl_.split[t], e = nl_.split[t + 1];
+  const StepConstants c{drive.frame_acceleration(at_time - drive_start),
+                        {axial_force_[small], axial_force_[big]},
+                        gravity,
+                        0.5 * dt_,
+                        dt_};
+  GrainStore& g = grains_;
+  ThreadScratch& s = scratch_[t];
+  FinishResult r;
+  if (kicks == 0)
+    r = flags.energy ? finish<0, false, true, true>(g, nl_, packed_, table_, flags, c, b, e, s)
+                     : finish<0, false, true, false>(g, nl_, packed_, table_, flags, c, b, e, s);
+  else if (kicks == 1)
+    r = flags.energy ? finish<1, false, true, true>(g, nl_, packed_, table_, flags, c, b, e, s)
+                     : finish<1, false, true, false>(g, nl_, packed_, table_, flags, c, b, e, s);
+  else
+    r = flags.energy ? finish<2, true, false, true>(g, nl_, packed_, table_, flags, c, b, e, s)
+                     : finish<2, true, false, false>(g, nl_, packed_, table_, flags, c, b, e, s);
+  return r;
 }
 
 double DemSystem::max_overlap() const {

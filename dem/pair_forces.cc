@@ -112,9 +112,7 @@ template <bool kPeriodic, bool kEnergy, bool kPressure>
 void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
                 const ContactTable& table, std::uint32_t begin, std::uint32_t block_end,
                 std::uint32_t end, ThreadScratch& s) {
-  const double* __restrict y = g.y.data();
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
+  const double* __restrict rad = g.radius.data(); // constant within a run: read it in place
   const Species* __restrict sp = g.species.data();
   const std::uint32_t* __restrict start = nl.pair_start.data();
 
@@ -218,17 +216,23 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packe
   const __m512d plus = _mm512_set1_pd(1.0), minus = _mm512_set1_pd(-1.0);
   for (; c + 8 <= nc; c += 8) {
     const __m512d fz = _mm512_loadu_pd(ofz + c), cz = _mm512_loadu_pd(ocz + c);
-    const __m512d component[8] = {_mm512_loadu_pd(ofx + c), _mm512_loadu_pd(ofy + c), fz, fz,
-                                  _mm512_loadu_pd(ocx + c), _mm512_loadu_pd(ocy + c), cz, cz};
-    __m512d record[8]; // (fx, fy, fz, -, cx, cy, cz, -); the padding lanes are never read
+    const __m512d component[8] = {_mm512_loadu_pd(ofx + c),
+                                  _mm512_loadu_pd(ofy + c),
+                                  fz,
+                                  _mm512_loadu_pd(ocx + c),
+                                  _mm512_loadu_pd(ocy + c),
+                                  cz,
+                                  cz,
+                                  cz};
+    __m512d record[8]; // (fx, fy, fz, cx, cy, cz, -, -) as GrainLoad; padding never read
     transpose8x8(component, record);
     for (int k = 0; k < 8; ++k) {
       const std::uint32_t i = cio[c + k], j = cjo[c + k];
       double* li = load[i].f;
       double* lj = load[j].f;
-      const __m512d scale_i = _mm512_mask_broadcastsd_pd(plus, 0xF0, _mm_load_sd(rad + i));
+      const __m512d scale_i = _mm512_mask_broadcastsd_pd(plus, 0xF8, _mm_load_sd(rad + i));
       _mm512_store_pd(li, _mm512_fmadd_pd(record[k], scale_i, _mm512_load_pd(li)));
-      const __m512d scale_j = _mm512_mask_broadcastsd_pd(minus, 0xF0, _mm_load_sd(rad + j));
+      const __m512d scale_j = _mm512_mask_broadcastsd_pd(minus, 0xF8, _mm_load_sd(rad + j));
       _mm512_store_pd(lj, _mm512_fmadd_pd(record[k], scale_j, _mm512_load_pd(lj)));
       hi = std::max(hi, j + 1);
     }
@@ -253,7 +257,8 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packe
       if (si != sj && (si == big ? dz > 0 : dz < 0)) { // big grain above small grain
         const double d = std::sqrt(squared_norm(cdx[c], dy, dz)), ri = rad[i];
         // Contact point r_i along -n from grain i; downward force on the small grain positive.
-        const double py = y[i] - ri * dy / d, pz = z[i] - ri * dz / d;
+        const PackedPosition& at = packed.position[i];
+        const double py = at.y - ri * dy / d, pz = at.z - ri * dz / d;
         const double down = si == big ? ofz[c] : -ofz[c]; // ofz: force on grain i
         s.interface.push_back({si == big ? j : i, si == big ? i : j, py, pz, down});
       }

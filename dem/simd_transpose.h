@@ -37,12 +37,9 @@ inline void transpose8x8(const __m512d in[8], __m512d out[8]) {
   }
 }
 
-/// The four components of the 32-byte records base + 4 idx[k], k < 8, as four vectors.
-inline void load_records4(const double* base, const std::uint32_t idx[8], __m512d out[4]) {
-  __m512d two[4]; // two[k] = (record k | record k + 4)
-  for (int k = 0; k < 4; ++k)
-    two[k] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(base + 4 * idx[k])),
-                                _mm256_load_pd(base + 4 * idx[k + 4]), 1);
+/// The four components of eight 32-byte records as four vectors; two[k] holds records k and
+/// k + 4.
+inline void transpose_records4(const __m512d two[4], __m512d out[4]) {
   const __m512d ac01 = _mm512_unpacklo_pd(two[0], two[1]); // a0 a1 c0 c1 | a4 a5 c4 c5
   const __m512d bd01 = _mm512_unpackhi_pd(two[0], two[1]);
   const __m512d ac23 = _mm512_unpacklo_pd(two[2], two[3]);
@@ -53,6 +50,24 @@ inline void load_records4(const double* base, const std::uint32_t idx[8], __m512
   out[1] = _mm512_permutex2var_pd(bd01, first, bd23);
   out[2] = _mm512_permutex2var_pd(ac01, second, ac23);
   out[3] = _mm512_permutex2var_pd(bd01, second, bd23);
+}
+
+/// The four components of the 32-byte records base + 4 idx[k], k < 8, as four vectors.
+inline void load_records4(const double* base, const std::uint32_t idx[8], __m512d out[4]) {
+  __m512d two[4];
+  for (int k = 0; k < 4; ++k)
+    two[k] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(base + 4 * idx[k])),
+                                _mm256_load_pd(base + 4 * idx[k + 4]), 1);
+  transpose_records4(two, out);
+}
+
+/// The same for the eight consecutive records at base.
+inline void load_records4(const double* base, __m512d out[4]) {
+  __m512d two[4];
+  for (int k = 0; k < 4; ++k)
+    two[k] = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(base + 4 * k)),
+                                _mm256_load_pd(base + 4 * (k + 4)), 1);
+  transpose_records4(two, out);
 }
 
 /// The inverse: four component vectors of eight grains to the records base + 4 k, k < 8.

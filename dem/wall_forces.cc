@@ -23,15 +23,15 @@ struct WallTouch {
 constexpr int kMaxTouches = 16;
 
 template <bool kEnergy>
-inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoefficients& c,
-                               double nx, double ny, double nz, double delta, double& fxi,
-                               double& fyi, double& fzi, double& txi, double& tyi, double& tzi,
-                               ThreadScratch& s) {
+inline void apply_wall_contact(const GrainStore& g, const PackedMotion& m, std::uint32_t i,
+                               const ContactCoefficients& c, double nx, double ny, double nz,
+                               double delta, double& fxi, double& fyi, double& fzi, double& txi,
+                               double& tyi, double& tzi, ThreadScratch& s) {
   const double r = g.radius[i];
   // Contact point velocity v - r w x n; the wall is at rest in the channel frame.
-  const double ux = g.vx[i] - r * (g.wy[i] * nz - g.wz[i] * ny);
-  const double uy = g.vy[i] - r * (g.wz[i] * nx - g.wx[i] * nz);
-  const double uz = g.vz[i] - r * (g.wx[i] * ny - g.wy[i] * nx);
+  const double ux = m.vx - r * (m.wy * nz - m.wz * ny);
+  const double uy = m.vy - r * (m.wz * nx - m.wx * nz);
+  const double uz = m.vz - r * (m.wx * ny - m.wy * nx);
   double cfx, cfy, cfz;
   contact_force<kEnergy>(c, delta, nx, ny, nz, ux, uy, uz, cfx, cfy, cfz, &s.dissipation);
   fxi += cfx, fyi += cfy, fzi += cfz;
@@ -44,9 +44,9 @@ inline void apply_wall_contact(GrainStore& g, std::uint32_t i, const ContactCoef
 }
 
 template <bool kEnergy>
-void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                 const ChannelGeometry& geometry, std::uint32_t begin, std::uint32_t end,
-                 ThreadScratch& s) {
+void wall_kernel(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                 const ContactTable& table, const ChannelGeometry& geometry, std::uint32_t begin,
+                 std::uint32_t end, ThreadScratch& s) {
   const auto& segs = geometry.segments();
   const double H = geometry.wall_height();
   WallTouch touch[kMaxTouches];
@@ -57,7 +57,8 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   for (auto it = first; it != last; ++it) {
     const std::uint32_t i = *it;
     const std::uint32_t c0 = nl.wall_start[i], c1 = nl.wall_start[i + 1];
-    const double x = g.x[i], y = g.y[i], z = g.z[i], r = g.radius[i];
+    const PackedPosition& at = packed.position[i];
+    const double x = at.x, y = at.y, z = at.z, r = at.r;
     const ContactCoefficients& coeff = table.wall[g.species[i]];
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
     int n_touch = 0;
@@ -89,8 +90,8 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
         if (shadowed) continue;
       }
       const double d = std::sqrt(t.d2), inv = 1.0 / d;
-      apply_wall_contact<kEnergy>(g, i, coeff, t.ex * inv, t.ey * inv, t.ez * inv, r - d, fxi, fyi,
-                                  fzi, txi, tyi, tzi, s);
+      apply_wall_contact<kEnergy>(g, packed.motion[i], i, coeff, t.ex * inv, t.ey * inv, t.ez * inv,
+                                  r - d, fxi, fyi, fzi, txi, tyi, tzi, s);
     }
     GrainLoad& l = s.load[i];
     l.f[0] += fxi, l.f[1] += fyi, l.f[2] += fzi;
@@ -98,31 +99,30 @@ void wall_kernel(GrainStore& g, const NeighbourList& nl, const ContactTable& tab
   }
 }
 
-/// Base-plane contacts of grains [begin, end), added to the GrainStore's forces. Branch-free
-/// over all grains, in SIMD lanes: about a fifth of the bed touches the base, and a scalar pass
-/// over a candidate list cost more than testing every grain with contiguous loads.
+/// Base-plane contacts of the grains of a chunk, added to its forces. Branch-free over all
+/// grains, in SIMD lanes: about a fifth of the bed touches the base, and a scalar pass over a
+/// candidate list cost more than testing every grain on the chunk's contiguous arrays.
 template <bool kEnergy>
-void base_kernel(GrainStore& g, const ContactTable& table, std::uint32_t begin, std::uint32_t end,
-                 ThreadScratch& s) {
-  const double* __restrict z = g.z.data();
-  const double* __restrict rad = g.radius.data();
-  const double* __restrict vx = g.vx.data();
-  const double* __restrict vy = g.vy.data();
-  const double* __restrict vz = g.vz.data();
-  const double* __restrict wx = g.wx.data();
-  const double* __restrict wy = g.wy.data();
-  const Species* __restrict sp = g.species.data();
-  double* __restrict fx = g.fx.data();
-  double* __restrict fy = g.fy.data();
-  double* __restrict fz = g.fz.data();
-  double* __restrict tx = g.tx.data();
-  double* __restrict ty = g.ty.data();
+void base_kernel(StateChunk& chunk, std::size_t n, const Species* __restrict sp,
+                 const ContactTable& table, ThreadScratch& s) {
+  const double* __restrict z = chunk.z;
+  const double* __restrict rad = chunk.r;
+  const double* __restrict vx = chunk.vx;
+  const double* __restrict vy = chunk.vy;
+  const double* __restrict vz = chunk.vz;
+  const double* __restrict wx = chunk.wx;
+  const double* __restrict wy = chunk.wy;
+  double* __restrict fx = chunk.fx;
+  double* __restrict fy = chunk.fy;
+  double* __restrict fz = chunk.fz;
+  double* __restrict tx = chunk.tx;
+  double* __restrict ty = chunk.ty;
   const ContactCoefficients c0 = table.wall[small], c1 = table.wall[big];
   double dissipation = 0, elastic = 0, base_fx = 0, base_fz = 0, contacts = 0;
   double max_overlap = s.max_overlap;
 #pragma omp simd reduction(+ : dissipation, elastic, base_fx, base_fz, contacts) \
     reduction(max : max_overlap)
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const double r = rad[i], delta = r - z[i];
     const bool touch = delta > 0;
     const bool is_big = sp[i] == big;
@@ -151,21 +151,22 @@ void base_kernel(GrainStore& g, const ContactTable& table, std::uint32_t begin, 
 
 } // namespace
 
-void compute_base_forces(GrainStore& g, const ContactTable& table, ForceFlags flags,
-                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch) {
+void compute_base_forces(StateChunk& chunk, std::size_t n, const Species* species,
+                         const ContactTable& table, ForceFlags flags, ThreadScratch& scratch) {
   if (flags.energy)
-    base_kernel<true>(g, table, begin, end, scratch);
+    base_kernel<true>(chunk, n, species, table, scratch);
   else
-    base_kernel<false>(g, table, begin, end, scratch);
+    base_kernel<false>(chunk, n, species, table, scratch);
 }
 
-void compute_wall_forces(GrainStore& g, const NeighbourList& nl, const ContactTable& table,
-                         const ChannelGeometry& geometry, ForceFlags flags, std::uint32_t begin,
-                         std::uint32_t end, ThreadScratch& scratch) {
+void compute_wall_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+                         const ContactTable& table, const ChannelGeometry& geometry,
+                         ForceFlags flags, std::uint32_t begin, std::uint32_t end,
+                         ThreadScratch& scratch) {
   if (flags.energy)
-    wall_kernel<true>(g, nl, table, geometry, begin, end, scratch);
+    wall_kernel<true>(g, nl, packed, table, geometry, begin, end, scratch);
   else
-    wall_kernel<false>(g, nl, table, geometry, begin, end, scratch);
+    wall_kernel<false>(g, nl, packed, table, geometry, begin, end, scratch);
 }
 
 } // namespace ratchet::dem
