@@ -102,9 +102,10 @@ void wall_kernel(const GrainStore& g, const NeighbourList& nl, const PackedState
 /// Base-plane contacts of the grains of a chunk, added to its forces. Branch-free over all
 /// grains, in SIMD lanes: about a fifth of the bed touches the base, and a scalar pass over a
 /// candidate list cost more than testing every grain on the chunk's contiguous arrays.
-template <bool kEnergy>
-void base_kernel(StateChunk& chunk, std::size_t n, const Species* __restrict sp,
+template <bool kEnergy, std::size_t kFixed>
+void base_kernel(StateChunk& chunk, std::size_t n_any, const Species* __restrict sp,
                  const ContactTable& table, ThreadScratch& s) {
+  const std::size_t n = kFixed > 0 ? kFixed : n_any; // a fixed trip count needs no epilogue
   const double* __restrict z = chunk.z;
   const double* __restrict rad = chunk.r;
   const double* __restrict vx = chunk.vx;
@@ -153,10 +154,13 @@ void base_kernel(StateChunk& chunk, std::size_t n, const Species* __restrict sp,
 
 void compute_base_forces(StateChunk& chunk, std::size_t n, const Species* species,
                          const ContactTable& table, ForceFlags flags, ThreadScratch& scratch) {
+  constexpr std::size_t full = StateChunk::kSize;
   if (flags.energy)
-    base_kernel<true>(chunk, n, species, table, scratch);
+    n == full ? base_kernel<true, full>(chunk, n, species, table, scratch)
+              : base_kernel<true, 0>(chunk, n, species, table, scratch);
   else
-    base_kernel<false>(chunk, n, species, table, scratch);
+    n == full ? base_kernel<false, full>(chunk, n, species, table, scratch)
+              : base_kernel<false, 0>(chunk, n, species, table, scratch);
 }
 
 void compute_wall_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
