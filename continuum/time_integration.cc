@@ -59,7 +59,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
       /*minimum_step_size*/ 0.0, /*maximum_order*/ 3,
       /*maximum_non_linear_iterations*/ 10,
       /*implicit_function_is_linear*/ false,
-      /*implicit_function_is_time_independent*/ true,
+      /*implicit_function_is_time_independent*/ !model.has_source(),
       /*mass_is_time_independent*/ true, 3, p.absolute_tolerance, p.relative_tolerance);
   ARKode ode(data);
   IntegrationReport report;
@@ -84,10 +84,11 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   };
   const ProjectionScope scope(&projection);
 
-  ode.implicit_function = [&](double, const Vector& y, Vector& f) -> int {
+  ode.implicit_function = [&](double t, const Vector& y, Vector& f) -> int {
     for (double v : y)
       if (!std::isfinite(v)) return -1; // fatal: reported by the stall check below
     model.rhs(y, f);
+    model.add_source(t, f);
     return 0;
   };
   // Newton with a direct solve. ARKode takes the Newton path only when a Jacobian product is
@@ -154,6 +155,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     previous_energy = E;
     if (observer) observer(t, y);
     model.rhs(y, dhdt);
+    model.add_source(t, dhdt);
     report.residual = dhdt.linfty_norm() * model.length() / scale;
     if (p.steady_tolerance > 0 && t > 0) {
       previous_state -= y;

@@ -191,6 +191,20 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
   }
 }
 
+void TwoLayerModel::add_source(double t, Vector& dhdt) const {
+  if (!source_) return;
+  double area = 0;
+  for (double a : lumped_mass_) area += a;
+  for (Layer l : {big_layer, small_layer}) {
+    double mean = 0;
+    for (unsigned int i = 0; i < nodes(); ++i) {
+      mu_[i] = source_(l, y_[i], t);
+      mean += lumped_mass_[i] * mu_[i] / area;
+    }
+    for (unsigned int i = 0; i < nodes(); ++i) dhdt[index(l, i)] += mu_[i] - mean;
+  }
+}
+
 void TwoLayerModel::assemble_jacobian(const Vector& h) {
   jacobian_ = 0;
   const double Kg = c_.earth_pressure;

@@ -61,6 +61,15 @@ public:
 
   /// dh/dt = f(h).
   void rhs(const Vector& h, Vector& dhdt) const;
+
+  /// A prescribed source S_l(y, t) [d_s / sqrt(d_s/g)] added to dh_l/dt, for manufactured
+  /// solutions (verification only; the physical model has none).
+  using Source = std::function<double(Layer, double y, double t)>;
+  void set_source(Source s) { source_ = std::move(s); }
+  bool has_source() const { return static_cast<bool>(source_); }
+  /// dhdt += S at the nodes, minus each layer's area-weighted mean so that volumes stay exact
+  /// (a zero-mean S loses O(dy^2) to the nodal quadrature; removing it keeps the order).
+  void add_source(double t, Vector& dhdt) const;
   /// J = df/dh at h, into jacobian().
   void assemble_jacobian(const Vector& h);
   const dealii::SparseMatrix<double>& jacobian() const { return jacobian_; }
@@ -103,7 +112,8 @@ private:
   std::vector<double> y_, lumped_mass_, node_width_;
   std::vector<Edge> edges_;
   mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
-  double upwind_width_;            ///< |xi| below which the upwind switch is smoothed
+  Source source_;
+  double upwind_width_; ///< |xi| below which the upwind switch is smoothed
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> jacobian_;
 };

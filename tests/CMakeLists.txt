@@ -46,7 +46,7 @@ target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
 
 add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc
                                continuum/test_closures_and_channel.cc continuum/test_stress.cc
-                               continuum/test_layer_diagnostics.cc)
+                               continuum/test_layer_diagnostics.cc continuum/test_manufactured.cc)
 target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
 gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)
 add_executable(continuum_benchmark benchmarks/continuum_benchmark.cc)
