@@ -18,7 +18,7 @@ const char* kUsage =
     "\n"
     "Commands:\n"
     "  dem [CASE.prm]         run a DEM simulation (without CASE.prm: the embedded default case,\n"
-    "                         2 sections, 410 grains, 3 cycles at 105 rpm)\n"
+    "                         2 sections, 682 grains, 3 cycles at 105 rpm)\n"
     "  continuum [CASE.prm]   run the two-layer continuum model to steady state, at\n"
     "                         shaking/frequency or over the sweep/frequencies list (without\n"
     "                         CASE.prm: the paper's 60-degree channel, illustrative closures)\n"
