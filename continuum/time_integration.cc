@@ -179,6 +179,7 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   ARKStepGetNumErrTestFails(mem, &report.failed_steps);
   ARKStepGetNumNonlinSolvConvFails(mem, &report.newton_failures);
   ARKStepGetNumNonlinSolvIters(mem, &report.newton_iterations);
+  ARKStepGetNumLinSolvSetups(mem, &report.jacobian_setups);
   report.time = t;
   report.steady = stop;
   return report;

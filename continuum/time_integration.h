@@ -30,6 +30,7 @@ struct IntegrationReport {
   double time = 0;
   long steps = 0, failed_steps = 0, newton_iterations = 0;
   long newton_failures = 0; ///< steps cut because Newton did not converge (or went negative)
+  long jacobian_setups = 0; ///< LU factorisations of I - gamma J
   bool steady = false;
   double max_volume_error[2] = {0, 0}; ///< relative, over all outputs
   double min_thickness = 0;            ///< over all outputs

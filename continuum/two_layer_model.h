@@ -89,7 +89,7 @@ public:
   double project_to_nonnegative(Vector& h, Layer l) const;
 
   /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0).
-  static constexpr double kLogFloor = 1e-12;
+  static constexpr double kLogFloor = 1e-6;
   /// Potential difference, in units of K g d_s, below which the upwind switch is smoothed.
   static constexpr double kUpwindWidth = 1e-4;
 

@@ -184,6 +184,8 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("steps", static_cast<long long>(r.report.steps))
       .set("failed_steps", static_cast<long long>(r.report.failed_steps))
       .set("newton_iterations", static_cast<long long>(r.report.newton_iterations))
+      .set("newton_failures", static_cast<long long>(r.report.newton_failures))
+      .set("jacobian_setups", static_cast<long long>(r.report.jacobian_setups))
       .set("wall_seconds", r.seconds)
       .set("invariants", inv);
   dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
