@@ -9,6 +9,7 @@
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <limits>
 #include <stdexcept>
 
 namespace ratchet::continuum {
@@ -265,6 +266,14 @@ double TwoLayerModel::energy(const Vector& h) const {
     E += lumped_mass_[i] * e;
   }
   return E;
+}
+
+double TwoLayerModel::relaxation_time(const Vector& h, Layer l) const {
+  double area = 0;
+  for (double a : lumped_mass_) area += a;
+  const double D = l == big_layer ? c_.diffusion_big : c_.diffusion_small;
+  const double rate = mobility(l) * c_.earth_pressure * volume(h, l) / area + D;
+  return rate > 0 ? length_ * length_ / rate : std::numeric_limits<double>::infinity();
 }
 
 double TwoLayerModel::min_thickness(const Vector& h) const {

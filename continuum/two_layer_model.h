@@ -84,6 +84,10 @@ public:
   /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
+  /// L^2 / (m_l K g H_l + D_l), H_l the layer's mean thickness: the diffusive time of the
+  /// layer linearised about flat, the scale on which it approaches its steady state.
+  /// Infinite for an immobile layer.
+  double relaxation_time(const Vector& h, Layer l) const;
   /// Sets the negative nodes of layer l to zero and scales its positive nodes so that the
   /// volume is unchanged; returns the volume moved (0 if there was no negative node).
   double project_to_nonnegative(Vector& h, Layer l) const;

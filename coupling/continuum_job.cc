@@ -90,8 +90,16 @@ struct FrequencyResult {
   double rpm = 0, seconds = 0;
   continuum::IntegrationReport report;
   continuum::LayerDiagnostics final;
-  double steady_time = -1; ///< < 0: not reached
+  double steady_time = -1;       ///< < 0: not reached
+  double relaxation[2] = {0, 0}; ///< TwoLayerModel::relaxation_time per layer (final state)
 };
+
+/// A layer that would need far longer than the run to relax (a relaxation time over 100 times
+/// the time reached) is effectively frozen: the steady stop, which looks at the change per
+/// output interval, cannot see it move. Named in the console and in summary.json.
+bool frozen(const FrequencyResult& r, continuum::Layer l) {
+  return r.relaxation[l] > 100 * std::max(r.report.time, 1e-300);
+}
 
 /// The model at one frequency, from the initial layers to steady state (or the end time).
 FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::path& dir,
@@ -157,8 +165,14 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   }
   dem::write_file_atomically((dir / "profile.csv").string(), prof.str());
   r.seconds = wall_now() - t0;
+  for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
 
-  io::Json j, inv, shift;
+  io::Json j, inv, shift, relax;
+  auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : NAN; };
+  relax.set("big", finite_or_nan(r.relaxation[big_layer]))
+      .set("small", finite_or_nan(r.relaxation[small_layer]))
+      .set("frozen_big", frozen(r, big_layer))
+      .set("frozen_small", frozen(r, small_layer));
   for (std::size_t k = 0; k < psi.size(); ++k)
     shift.set(io::format_number(psi[k]), r.final.scaled_shift[k]);
   inv.set("max_volume_error_big", r.report.max_volume_error[0])
@@ -176,6 +190,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("time", r.report.time)
       .set("steady", r.report.steady)
       .set("time_to_steady", r.report.steady ? r.report.time : NAN)
+      .set("relaxation_time", relax)
       .set("segregation_index", r.final.segregation_index)
       .set("scaled_shift", shift)
       .set("pressure_gradient", r.final.pressure_gradient)
@@ -261,6 +276,11 @@ int run_continuum_job(const JobOptions& opt) {
                   rpm, r.final.segregation_index, r.final.pressure_gradient, r.final.kappa,
                   r.report.steady ? "steady" : "NOT steady", r.report.time, r.report.steps,
                   r.seconds);
+      for (continuum::Layer l : {big_layer, small_layer})
+        if (frozen(r, l))
+          std::printf("    note: the %s layer relaxes on t ~ %.2g, over 100 x the time reached: "
+                      "effectively frozen at this N (sigma_s is that of the state reached)\n",
+                      l == big_layer ? "big" : "small", r.relaxation[l]);
       std::fflush(stdout);
     }
   } catch (const std::exception& e) {

@@ -132,19 +132,24 @@ int main(int argc, char** argv) {
   };
   report("cheapest setting with sigma_s error < 1e-3", best);
   report("cheapest that also holds at every tighter tolerance", robust);
-  // Cost exponent in the number of cells at fixed tolerance: least squares of log t on log n.
-  for (double rtol : {1e-4, 1e-5}) {
+  // Cost exponent in the number of cells at fixed tolerance: least squares of log t (and of
+  // log steps: the work per step is linear, so steps are what can make it superlinear) on
+  // log n, over all meshes and over the meshes up to 400 cells.
+  auto slope = [&](double rtol, unsigned int max_cells, bool steps) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int n = 0;
     for (const auto& r : results)
-      if (r.rtol == rtol) {
-        const double x = std::log(r.cells), y = std::log(r.seconds);
+      if (r.rtol == rtol && r.cells <= max_cells) {
+        const double x = std::log(r.cells);
+        const double y = std::log(steps ? static_cast<double>(r.steps) : r.seconds);
         sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
       }
-    if (n > 1)
-      std::printf("rtol %.0e: wall time ~ cells^%.2f over %d meshes\n", rtol,
-                  (n * sxy - sx * sy) / (n * sxx - sx * sx), n);
-  }
+    return n > 1 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
+  };
+  std::printf("cost exponents in the number of cells (wall time; steps), 25-800 | 25-400 cells:\n");
+  for (double rtol : tolerances)
+    std::printf("  rtol %.0e: %5.2f; %5.2f | %5.2f; %5.2f\n", rtol, slope(rtol, 800, false),
+                slope(rtol, 800, true), slope(rtol, 400, false), slope(rtol, 400, true));
   std::printf("table written to %s\n", csv_path.c_str());
   return 0;
 }

@@ -2,6 +2,7 @@
 // The paper's diagnostics from the layers, on profiles where they are known exactly.
 #include "layer_diagnostics.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 using namespace ratchet::continuum;
@@ -41,4 +42,18 @@ TEST(LayerDiagnostics, LinearPressureGivesItsSlope) {
   EXPECT_NEAR(d.pressure_gradient, r * slope, 1e-14);
   EXPECT_NEAR(d.scaled_gradient, r * slope / drive, 1e-13);
   EXPECT_NEAR(d.kappa, drive / (r * slope), 1e-9);
+}
+
+// The relaxation time is L^2 / lambda with lambda = m K g H + D, H the mean thickness: the
+// coefficient of the single layer linearised about flat (as in the cosine-mode test), whose
+// slowest mode decays at lambda (pi/L)^2, i.e. after T / pi^2. Infinite for an immobile layer.
+TEST(LayerDiagnostics, RelaxationTimeIsTheDiffusiveTimeOfTheLayer) {
+  ClosureValues c;
+  c.mobility_small = 0.3, c.diffusion_small = 0.01, c.earth_pressure = 0.8;
+  const double L = 40, H = 0.5;
+  TwoLayerModel model(L, 80, c);
+  const Vector h = model.make_state(0.0, H);
+  const double lambda = 0.3 * 0.8 * H + 0.01;
+  EXPECT_NEAR(model.relaxation_time(h, small_layer), L * L / lambda, 1e-9 * L * L / lambda);
+  EXPECT_TRUE(std::isinf(model.relaxation_time(h, big_layer))); // m_b = D_b = 0
 }
