@@ -92,7 +92,9 @@ public:
   /// volume is unchanged; returns the volume moved (0 if there was no negative node).
   double project_to_nonnegative(Vector& h, Layer l) const;
 
-  /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0).
+  /// Regularisation e of ln(h) in the remixing potential (a dry node has h = 0), in d_s. With
+  /// 1e-12 the exponentially thin tails of a nearly absent layer (slope D/(m h) up to 1e10)
+  /// made Newton fail and steps be rejected, the more the finer the mesh (docs/continuum.md).
   static constexpr double kLogFloor = 1e-6;
   /// Potential difference, in units of K g d_s, below which the upwind switch is smoothed.
   static constexpr double kUpwindWidth = 1e-4;
