@@ -54,18 +54,22 @@ ClosureTable ClosureTable::read_csv(const std::string& path) {
     const auto cells = split_csv(line);
     if (!header) {
       if (cells.empty() || cells[0] != "frequency") fail("the first column must be 'frequency'");
-      for (std::size_t c = 1; c < cells.size(); ++c) {
+      t.has_angles_ = cells.size() > 1 && cells[1] == "taper_angle";
+      for (std::size_t c = t.has_angles_ ? 2 : 1; c < cells.size(); ++c) {
         const auto& names = column_names();
         const auto it = std::find(names.begin(), names.end(), cells[c]);
-        if (it == names.end()) fail("unknown column '" + cells[c] + "'");
+        if (it == names.end())
+          fail("unknown column '" + cells[c] + "'" +
+               (cells[c] == "taper_angle" ? " (taper_angle must be the second column)" : ""));
         t.columns_.push_back(static_cast<int>(it - names.begin()));
       }
       header = true;
       continue;
     }
-    if (cells.size() != t.columns_.size() + 1)
+    const std::size_t keys = t.has_angles_ ? 2 : 1;
+    if (cells.size() != t.columns_.size() + keys)
       fail(std::to_string(cells.size()) + " values, expected " +
-           std::to_string(t.columns_.size() + 1));
+           std::to_string(t.columns_.size() + keys));
     std::vector<double> row;
     for (const auto& cell : cells) {
       std::size_t used = 0;
@@ -78,28 +82,61 @@ ClosureTable ClosureTable::read_csv(const std::string& path) {
       if (used != cell.size() || cell.empty()) fail("'" + cell + "' is not a number");
       row.push_back(v);
     }
-    if (!t.rpm_.empty() && row[0] <= t.rpm_.back()) fail("frequency must increase strictly");
-    t.rpm_.push_back(row[0]);
-    t.rows_.emplace_back(row.begin() + 1, row.end());
+    const double angle = t.has_angles_ ? row[1] : 0.0;
+    if (t.groups_.empty() || angle != t.groups_.back().angle) {
+      if (!t.groups_.empty() && angle < t.groups_.back().angle)
+        fail("taper_angle must not decrease (rows are grouped by angle)");
+      t.groups_.push_back({angle, {}, {}});
+    }
+    Group& g = t.groups_.back();
+    if (!g.rpm.empty() && row[0] <= g.rpm.back())
+      fail("frequency must increase strictly" +
+           std::string(t.has_angles_ ? " within a taper angle" : ""));
+    g.rpm.push_back(row[0]);
+    g.rows.emplace_back(row.begin() + static_cast<long>(keys), row.end());
   }
-  if (t.rpm_.empty()) fail("no rows");
+  if (t.groups_.empty()) fail("no rows");
   return t;
 }
 
-ClosureValues ClosureTable::at(double rpm, ClosureValues v) const {
-  if (rpm < rpm_.front() - 1e-9 || rpm > rpm_.back() + 1e-9) {
+std::vector<double> ClosureTable::at_group(const Group& g, double rpm) const {
+  if (rpm < g.rpm.front() - 1e-9 || rpm > g.rpm.back() + 1e-9) {
     std::ostringstream m;
-    m << "shaking/frequency = " << rpm << " rpm lies outside the closure table " << path_
-      << " (allowed [" << rpm_.front() << ", " << rpm_.back() << "] rpm)";
+    m << "shaking/frequency = " << rpm << " rpm lies outside the closure table " << path_;
+    if (has_angles_) m << " at taper angle " << g.angle << " degrees";
+    m << " (allowed [" << g.rpm.front() << ", " << g.rpm.back() << "] rpm)";
     throw std::invalid_argument(m.str());
   }
+  if (g.rpm.size() == 1) return g.rows.front();
   std::size_t k = 0;
-  while (k + 2 < rpm_.size() && rpm > rpm_[k + 1]) ++k;
-  const double w = rpm_.size() == 1 ? 0.0 : (rpm - rpm_[k]) / (rpm_[k + 1] - rpm_[k]);
-  for (std::size_t c = 0; c < columns_.size(); ++c) {
-    const double a = rows_[k][c], b = rpm_.size() == 1 ? a : rows_[k + 1][c];
-    closure_field(v, columns_[c]) = a + std::clamp(w, 0.0, 1.0) * (b - a);
+  while (k + 2 < g.rpm.size() && rpm > g.rpm[k + 1]) ++k;
+  const double w = std::clamp((rpm - g.rpm[k]) / (g.rpm[k + 1] - g.rpm[k]), 0.0, 1.0);
+  std::vector<double> v(columns_.size());
+  for (std::size_t c = 0; c < columns_.size(); ++c)
+    v[c] = g.rows[k][c] + w * (g.rows[k + 1][c] - g.rows[k][c]);
+  return v;
+}
+
+ClosureValues ClosureTable::at(double rpm, double alpha_deg, ClosureValues v) const {
+  std::size_t k = 0;
+  double w = 0;
+  if (has_angles_) {
+    const double lo = groups_.front().angle, hi = groups_.back().angle;
+    if (alpha_deg < lo - 1e-9 || alpha_deg > hi + 1e-9) {
+      std::ostringstream m;
+      m << "channel/taper angle = " << alpha_deg << " degrees lies outside the closure table "
+        << path_ << " (allowed [" << lo << ", " << hi << "] degrees)";
+      throw std::invalid_argument(m.str());
+    }
+    while (k + 2 < groups_.size() && alpha_deg > groups_[k + 1].angle) ++k;
+    if (groups_.size() > 1)
+      w = std::clamp((alpha_deg - groups_[k].angle) / (groups_[k + 1].angle - groups_[k].angle),
+                     0.0, 1.0);
   }
+  const std::vector<double> a = at_group(groups_[k], rpm);
+  const std::vector<double> b = w > 0 ? at_group(groups_[k + 1], rpm) : a;
+  for (std::size_t c = 0; c < columns_.size(); ++c)
+    closure_field(v, columns_[c]) = a[c] + w * (b[c] - a[c]);
   return v;
 }
 
@@ -146,7 +183,7 @@ void ClosureParameters::load(const std::string& base_dir) {
 }
 
 ClosureValues ClosureParameters::at_frequency(double rpm) const {
-  ClosureValues v = table_.empty() ? values : table_.front().at(rpm, values);
+  ClosureValues v = table_.empty() ? values : table_.front().at(rpm, taper_angle_deg, values);
   if (v.pressure_ratio() > 1.0) {
     std::ostringstream m;
     m << "closures/pressure factor x closures/density ratio = " << v.pressure_ratio() << " at "

@@ -22,25 +22,34 @@ struct ClosureValues {
   double pressure_ratio() const { return pressure_factor * density_ratio; }
 };
 
-/// Closures tabulated against N (the contract with the coupling part; format in
-/// docs/continuum.md): a CSV file with a header row naming the columns, one row per N, N
-/// strictly increasing. Column `frequency` [rpm] is required; any of the columns in
-/// `column_names()` may follow. Interpolation is linear in N; outside the table it is an error.
+/// Closures tabulated against N, and optionally the taper angle alpha (the contract with the
+/// coupling part; format in docs/continuum.md): a CSV file with a header row naming the
+/// columns. Column `frequency` [rpm] is required and comes first; an optional `taper_angle`
+/// [degrees] may come second; any of the columns in `column_names()` follow. Rows are grouped
+/// by taper angle (increasing), and within a group N increases strictly. Interpolation is
+/// linear in N within a group, then linear in alpha between the two groups around it; outside
+/// the table it is an error. Without `taper_angle` the table holds for every channel.
 class ClosureTable {
 public:
   /// Throws std::invalid_argument naming the file, the line and what is wrong.
   static ClosureTable read_csv(const std::string& path);
-  /// `base` with every tabulated closure replaced by its value at `rpm`.
-  ClosureValues at(double rpm, ClosureValues base) const;
-  double min_rpm() const { return rpm_.front(); }
-  double max_rpm() const { return rpm_.back(); }
+  /// `base` with every tabulated closure replaced by its value at `rpm` and taper angle
+  /// `alpha_deg` (ignored by a table without angles).
+  ClosureValues at(double rpm, double alpha_deg, ClosureValues base) const;
+  bool has_angles() const { return has_angles_; }
   static const std::vector<std::string>& column_names();
 
 private:
+  struct Group {
+    double angle = 0;                      ///< taper angle [degrees] (0 without angles)
+    std::vector<double> rpm;               ///< strictly increasing
+    std::vector<std::vector<double>> rows; ///< rows[k][c]: column c at rpm[k]
+  };
+  std::vector<double> at_group(const Group& g, double rpm) const;
   std::string path_;
-  std::vector<double> rpm_;
-  std::vector<int> columns_;              ///< index into column_names() of each data column
-  std::vector<std::vector<double>> rows_; ///< rows_[k][c]: column c at rpm_[k]
+  bool has_angles_ = false;
+  std::vector<int> columns_; ///< index into column_names() of each data column
+  std::vector<Group> groups_;
 };
 
 /// Closures as constants or from a table, plus the fluidisation thresholds: a layer whose
@@ -52,6 +61,9 @@ struct ClosureParameters {
   std::string table_file;
   double threshold_big_rpm = 0;   ///< fluidisation threshold of the top layer
   double threshold_small_rpm = 0; ///< ... and of the bottom layer
+  /// The channel's taper angle [degrees], for a table with a taper_angle column; set by the
+  /// case from channel/taper angle.
+  double taper_angle_deg = 60;
 
   void declare(ParameterRegistry& r);
   /// Reads the table if source = table (relative paths from `base_dir`). Throws

@@ -116,6 +116,7 @@ void ContinuumCase::prepare(const std::string& case_dir) {
   try {
     channel.validate();
     dem::ChannelGeometry check(channel);
+    closures.taper_angle_deg = channel.taper_angle_deg;
     closures.load(case_dir);
     for (double n : frequencies()) closures.at_frequency(n); // range and r <= 1 at every N
   } catch (const std::invalid_argument& e) {

@@ -83,11 +83,11 @@ int main(int argc, char** argv) {
   // The reference case has 5 sections; cells per section follow from the totals below.
   // The step count grows with the mesh (contact lines crossing nodes, docs/continuum.md), so
   // finer meshes and tighter tolerances than these cost minutes to hours per run.
-  const std::vector<unsigned int> meshes{25, 50, 100, 200, 400, 800};
-  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
-  std::printf("== reference: 1600 cells, rtol 1e-7 ... ");
+  const std::vector<unsigned int> meshes{25, 50, 100, 200, 400, 800, 1600};
+  const std::vector<double> tolerances{1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
+  std::printf("== reference: 3200 cells, rtol 1e-9 ... ");
   std::fflush(stdout);
-  const Result ref = solve(c, 1600, 1e-7);
+  const Result ref = solve(c, 3200, 1e-9);
   std::printf("sigma_s = %.8f, %.1f s, %ld steps, steady %d at t = %.4g\n", ref.sigma, ref.seconds,
               ref.steps, ref.steady, ref.t_steady);
   std::vector<Result> results;
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
               "h L1 err", "steps", "steady", "wall s");
   for (unsigned int cells : meshes)
     for (double rtol : tolerances) {
-      if (cells >= 800 && rtol < 1e-6) continue; // minutes, and no better than the reference
+      if (cells >= 1600 && rtol < 1e-8) continue; // no better than the reference
       Result r = solve(c, cells, rtol);
       r.sigma_error = std::abs(r.sigma - ref.sigma);
       r.profile_error = profile_error(r, ref);
@@ -146,10 +146,10 @@ int main(int argc, char** argv) {
       }
     return n > 1 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
   };
-  std::printf("cost exponents in the number of cells (wall time; steps), 25-800 | 25-400 cells:\n");
+  std::printf("cost exponents in the number of cells (wall time; steps), all | up to 400 cells:\n");
   for (double rtol : tolerances)
-    std::printf("  rtol %.0e: %5.2f; %5.2f | %5.2f; %5.2f\n", rtol, slope(rtol, 800, false),
-                slope(rtol, 800, true), slope(rtol, 400, false), slope(rtol, 400, true));
+    std::printf("  rtol %.0e: %5.2f; %5.2f | %5.2f; %5.2f\n", rtol, slope(rtol, 1600, false),
+                slope(rtol, 1600, true), slope(rtol, 400, false), slope(rtol, 400, true));
   std::printf("table written to %s\n", csv_path.c_str());
   return 0;
 }

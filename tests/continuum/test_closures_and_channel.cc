@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Closure tables in N (the contract with the coupling part) and the width-resolved channel.
+// Closure tables in N and taper angle (the contract with the coupling part) and the
+// width-resolved channel.
 #include "closures.h"
 #include "invariants.h"
 #include "time_integration.h"
@@ -69,6 +70,41 @@ TEST(ClosureTable, BadTablesAreRejectedNamingFileAndLine) {
   ClosureParameters missing;
   missing.source = "table", missing.table_file = "/no/such/table.csv";
   EXPECT_NE(error_of([&] { missing.load(); }).find("/no/such/table.csv"), std::string::npos);
+}
+
+// A table in N and the taper angle: bilinear data (f = 0.001 N + 0.0002 alpha) is reproduced
+// exactly between the grid points, each angle may cover its own N range, and an angle or a
+// frequency outside the table is an error naming the parameter.
+TEST(ClosureTable, InterpolatesInFrequencyAndTaperAngle) {
+  ClosureParameters p;
+  p.source = "table";
+  p.table_file = write_table("closures_alpha.csv", "frequency, taper_angle, wall_force_big\n"
+                                                   "80, 45, 0.089\n"
+                                                   "120, 45, 0.129\n"
+                                                   "90, 75, 0.105\n"
+                                                   "110, 75, 0.125\n");
+  p.load();
+  for (double alpha : {45.0, 52.0, 60.0, 75.0}) {
+    p.taper_angle_deg = alpha;
+    for (double n : {90.0, 101.0, 110.0})
+      EXPECT_NEAR(p.at_frequency(n).wall_force_big, 0.001 * n + 0.0002 * alpha, 1e-14)
+          << alpha << " degrees, " << n << " rpm";
+  }
+  p.taper_angle_deg = 30;
+  EXPECT_NE(error_of([&] { p.at_frequency(100); }).find("channel/taper angle = 30"),
+            std::string::npos);
+  p.taper_angle_deg = 60; // 80 rpm is in the 45-degree rows but not in the 75-degree ones
+  EXPECT_NE(error_of([&] { p.at_frequency(85); }).find("at taper angle 75"), std::string::npos);
+  auto load = [](const std::string& text) {
+    ClosureParameters q;
+    q.source = "table";
+    q.table_file = write_table("closures_alpha_bad.csv", text);
+    return error_of([&] { q.load(); });
+  };
+  EXPECT_NE(load("frequency, taper_angle, mobility_big\n80, 60, 1\n90, 45, 1\n").find("line 3"),
+            std::string::npos);
+  EXPECT_NE(load("frequency, mobility_big, taper_angle\n80, 1, 60\n").find("second column"),
+            std::string::npos);
 }
 
 TEST(ClosureTable, IllPosedPressureRatioAndThresholds) {
