@@ -22,6 +22,14 @@ std::string write_table(const std::string& name, const std::string& text) {
   return path;
 }
 
+/// Closure parameters with source = table, not yet loaded.
+ClosureParameters table_parameters(const std::string& name, const std::string& text) {
+  ClosureParameters p;
+  p.source = "table";
+  p.table_file = write_table(name, text);
+  return p;
+}
+
 std::string error_of(const std::function<void()>& f) {
   try {
     f();
@@ -31,16 +39,21 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
+/// The error message of loading a table, or "" if it loads.
+std::string load_error(const std::string& text) {
+  ClosureParameters p = table_parameters("closures_bad.csv", text);
+  return error_of([&] { p.load(); });
+}
+
 } // namespace
 
 TEST(ClosureTable, InterpolatesLinearlyAndKeepsUntabulatedConstants) {
-  ClosureParameters p;
-  p.source = "table";
-  p.table_file = write_table("closures_ok.csv", "# comment\n"
-                                                "frequency, wall_force_big, mobility_small\n"
-                                                "80, 0.01, 0.2\n"
-                                                "100, 0.03, 0.6\n"
-                                                "120, 0.04, 0.6\n");
+  ClosureParameters p =
+      table_parameters("closures_ok.csv", "# comment\n"
+                                          "frequency, wall_force_big, mobility_small\n"
+                                          "80, 0.01, 0.2\n"
+                                          "100, 0.03, 0.6\n"
+                                          "120, 0.04, 0.6\n");
   p.values.diffusion_big = 0.005;
   p.load();
   const ClosureValues v = p.at_frequency(85);
@@ -54,19 +67,14 @@ TEST(ClosureTable, InterpolatesLinearlyAndKeepsUntabulatedConstants) {
 }
 
 TEST(ClosureTable, BadTablesAreRejectedNamingFileAndLine) {
-  auto load = [](const std::string& text) {
-    ClosureParameters p;
-    p.source = "table";
-    p.table_file = write_table("closures_bad.csv", text);
-    return error_of([&] { p.load(); });
-  };
-  EXPECT_NE(load("rpm, mobility_big\n80, 1\n").find("line 1"), std::string::npos);
-  EXPECT_NE(load("frequency, mobilty_big\n80, 1\n").find("unknown column 'mobilty_big'"),
+  EXPECT_NE(load_error("rpm, mobility_big\n80, 1\n").find("line 1"), std::string::npos);
+  EXPECT_NE(load_error("frequency, mobilty_big\n80, 1\n").find("unknown column 'mobilty_big'"),
             std::string::npos);
-  EXPECT_NE(load("frequency, mobility_big\n80, 1\n70, 2\n").find("line 3"), std::string::npos);
-  EXPECT_NE(load("frequency, mobility_big\n80, x\n").find("'x' is not a number"),
+  EXPECT_NE(load_error("frequency, mobility_big\n80, 1\n70, 2\n").find("line 3"),
             std::string::npos);
-  EXPECT_NE(load("frequency, mobility_big\n80\n").find("line 2"), std::string::npos);
+  EXPECT_NE(load_error("frequency, mobility_big\n80, x\n").find("'x' is not a number"),
+            std::string::npos);
+  EXPECT_NE(load_error("frequency, mobility_big\n80\n").find("line 2"), std::string::npos);
   ClosureParameters missing;
   missing.source = "table", missing.table_file = "/no/such/table.csv";
   EXPECT_NE(error_of([&] { missing.load(); }).find("/no/such/table.csv"), std::string::npos);
@@ -76,13 +84,12 @@ TEST(ClosureTable, BadTablesAreRejectedNamingFileAndLine) {
 // exactly between the grid points, each angle may cover its own N range, and an angle or a
 // frequency outside the table is an error naming the parameter.
 TEST(ClosureTable, InterpolatesInFrequencyAndTaperAngle) {
-  ClosureParameters p;
-  p.source = "table";
-  p.table_file = write_table("closures_alpha.csv", "frequency, taper_angle, wall_force_big\n"
-                                                   "80, 45, 0.089\n"
-                                                   "120, 45, 0.129\n"
-                                                   "90, 75, 0.105\n"
-                                                   "110, 75, 0.125\n");
+  ClosureParameters p =
+      table_parameters("closures_alpha.csv", "frequency, taper_angle, wall_force_big\n"
+                                             "80, 45, 0.089\n"
+                                             "120, 45, 0.129\n"
+                                             "90, 75, 0.105\n"
+                                             "110, 75, 0.125\n");
   p.load();
   for (double alpha : {45.0, 52.0, 60.0, 75.0}) {
     p.taper_angle_deg = alpha;
@@ -95,22 +102,16 @@ TEST(ClosureTable, InterpolatesInFrequencyAndTaperAngle) {
             std::string::npos);
   p.taper_angle_deg = 60; // 80 rpm is in the 45-degree rows but not in the 75-degree ones
   EXPECT_NE(error_of([&] { p.at_frequency(85); }).find("at taper angle 75"), std::string::npos);
-  auto load = [](const std::string& text) {
-    ClosureParameters q;
-    q.source = "table";
-    q.table_file = write_table("closures_alpha_bad.csv", text);
-    return error_of([&] { q.load(); });
-  };
-  EXPECT_NE(load("frequency, taper_angle, mobility_big\n80, 60, 1\n90, 45, 1\n").find("line 3"),
-            std::string::npos);
-  EXPECT_NE(load("frequency, mobility_big, taper_angle\n80, 1, 60\n").find("second column"),
+  EXPECT_NE(
+      load_error("frequency, taper_angle, mobility_big\n80, 60, 1\n90, 45, 1\n").find("line 3"),
+      std::string::npos);
+  EXPECT_NE(load_error("frequency, mobility_big, taper_angle\n80, 1, 60\n").find("second column"),
             std::string::npos);
 }
 
 TEST(ClosureTable, IllPosedPressureRatioAndThresholds) {
-  ClosureParameters p;
-  p.source = "table";
-  p.table_file = write_table("closures_r.csv", "frequency, pressure_factor\n80, 0.9\n120, 1.2\n");
+  ClosureParameters p =
+      table_parameters("closures_r.csv", "frequency, pressure_factor\n80, 0.9\n120, 1.2\n");
   p.load();
   EXPECT_NO_THROW(p.at_frequency(90)); // r = 0.975
   EXPECT_NE(error_of([&] { p.at_frequency(110); }).find("ill-posed"), std::string::npos);
