@@ -264,6 +264,12 @@ int run_continuum_job(const JobOptions& opt) {
               c.model.geometry.c_str(), c.channel.sections,
               c.model.cells_per_section * c.channel.sections, frequencies.size(),
               sweep ? "ies" : "y");
+  // Measured (docs/continuum.md, run time against error): above 400 cells a loose tolerance
+  // lets Newton fail at large steps and the step count becomes erratic; rtol 1e-7 is faster.
+  if (c.model.cells_per_section * c.channel.sections > 400 && c.time.relative_tolerance > 1e-7)
+    std::printf("  note: more than 400 cells with time/relative tolerance = %g: above 400 cells "
+                "rtol <= 1e-7 is usually faster (docs/continuum.md)\n",
+                c.time.relative_tolerance);
   std::vector<FrequencyResult> results;
   try {
     for (double rpm : frequencies) {
