@@ -131,6 +131,7 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
     edges_.push_back({static_cast<unsigned int>(local[0]), static_cast<unsigned int>(local[1]), k});
   }
   for (unsigned int i = 0; i < n; ++i) node_width_[i] = lumped_mass_[i] / width_weight[i];
+  for (double a : lumped_mass_) area_ += a;
   // Jacobian pattern: every edge couples both nodes in both layers.
   dealii::DynamicSparsityPattern dsp(2 * n, 2 * n);
   for (unsigned int i = 0; i < 2 * n; ++i) dsp.add(i, i);
@@ -194,13 +195,11 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
 
 void TwoLayerModel::add_source(double t, Vector& dhdt) const {
   if (!source_) return;
-  double area = 0;
-  for (double a : lumped_mass_) area += a;
   for (Layer l : {big_layer, small_layer}) {
     double mean = 0;
     for (unsigned int i = 0; i < nodes(); ++i) {
       mu_[i] = source_(l, y_[i], t);
-      mean += lumped_mass_[i] * mu_[i] / area;
+      mean += lumped_mass_[i] * mu_[i] / area_;
     }
     for (unsigned int i = 0; i < nodes(); ++i) dhdt[index(l, i)] += mu_[i] - mean;
   }
@@ -269,10 +268,8 @@ double TwoLayerModel::energy(const Vector& h) const {
 }
 
 double TwoLayerModel::relaxation_time(const Vector& h, Layer l) const {
-  double area = 0;
-  for (double a : lumped_mass_) area += a;
   const double D = l == big_layer ? c_.diffusion_big : c_.diffusion_small;
-  const double rate = mobility(l) * c_.earth_pressure * volume(h, l) / area + D;
+  const double rate = mobility(l) * c_.earth_pressure * volume(h, l) / area_ + D;
   return rate > 0 ? length_ * length_ / rate : std::numeric_limits<double>::infinity();
 }
 

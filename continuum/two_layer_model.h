@@ -116,6 +116,7 @@ private:
   dealii::FE_Q<1> fe_;
   dealii::DoFHandler<1> dofs_;
   std::vector<double> y_, lumped_mass_, node_width_;
+  double area_ = 0; ///< sum of the lumped masses: int W dy
   std::vector<Edge> edges_;
   mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
   Source source_;

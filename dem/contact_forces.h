@@ -62,8 +62,8 @@ struct ForceFlags {
   bool pressure = false; ///< record big-on-small interface contacts
 };
 
-/// Pair forces for grains [begin, end) owned by the calling thread.
-void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+/// Pair forces for grains [begin, end) owned by the calling thread, into the scratch loads.
+void compute_pair_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
                          const ContactTable& table, bool periodic, ForceFlags flags,
                          std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch);
 

@@ -2,7 +2,6 @@
 // Velocity-Verlet time integration and the force pipeline of one step. Inside advance() the
 // state lives in the PackedState (see packed_state.h); the GrainStore is updated at the end.
 #include "dem_system.h"
-#include "simd_transpose.h"
 
 #include <algorithm>
 #include <chrono>
@@ -156,13 +155,7 @@ FinishResult finish(GrainStore& g, const NeighbourList& nl, PackedState& packed,
       result.max_d2 = max_d2;
     }
     if constexpr (Kicks > 0) chunk.pack(packed, cb, n, Drift);
-    if constexpr (Store && Kicks > 0) {
-      for (std::size_t i = 0; i < n; ++i) {
-        g.x[cb + i] = chunk.x[i], g.y[cb + i] = chunk.y[i], g.z[cb + i] = chunk.z[i];
-        g.vx[cb + i] = vx[i], g.vy[cb + i] = vy[i], g.vz[cb + i] = vz[i];
-        g.wx[cb + i] = wx[i], g.wy[cb + i] = wy[i], g.wz[cb + i] = wz[i];
-      }
-    }
+    if constexpr (Store && Kicks > 0) packed.store(g, cb, cb + n);
   }
   return result;
 }
@@ -295,8 +288,7 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
       // Closing half kick of this step and, unless it is the last, the opening half kick and
       // drift of the next.
       const FinishResult r = finish_phase(t, tk, f, k + 1 == n ? 1 : 2);
-      max_d2 = r.max_d2;
-      displacement[t] = max_d2;
+      displacement[t] = r.max_d2;
       if (f.energy) {
         // Lab-frame energy flows of this step, rectangle rule at the force evaluation time.
         const ThreadScratch& s = scratch_[t];

@@ -109,7 +109,7 @@ std::size_t find_contacts(const NeighbourList& nl, const PackedPosition* __restr
 /// (and, on sampling steps, the big-on-small interface contacts). Grains at or past `end`
 /// belong to other threads: their forces go to the scratch buffer.
 template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+void pair_block(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
                 const ContactTable& table, std::uint32_t begin, std::uint32_t block_end,
                 std::uint32_t end, ThreadScratch& s) {
   const double* __restrict rad = g.radius.data(); // constant within a run: read it in place
@@ -275,7 +275,7 @@ void pair_block(GrainStore& g, const NeighbourList& nl, const PackedState& packe
 /// Grains in blocks, which bounds the per-contact buffers (blocks of 64 to 1,024 grains ran
 /// at the same speed; one block per thread range measured about 2 % slower, within noise).
 template <bool kPeriodic, bool kEnergy, bool kPressure>
-void pair_kernel(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+void pair_kernel(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
                  const ContactTable& table, std::uint32_t begin, std::uint32_t end,
                  ThreadScratch& s) {
   constexpr std::uint32_t kBlock = 256;
@@ -285,7 +285,7 @@ void pair_kernel(GrainStore& g, const NeighbourList& nl, const PackedState& pack
 }
 
 template <bool kPeriodic>
-void dispatch_flags(GrainStore& g, const NeighbourList& nl, const PackedState& p,
+void dispatch_flags(const GrainStore& g, const NeighbourList& nl, const PackedState& p,
                     const ContactTable& t, ForceFlags f, std::uint32_t b, std::uint32_t e,
                     ThreadScratch& s) {
   if (f.energy && f.pressure) return pair_kernel<kPeriodic, true, true>(g, nl, p, t, b, e, s);
@@ -296,7 +296,7 @@ void dispatch_flags(GrainStore& g, const NeighbourList& nl, const PackedState& p
 
 } // namespace
 
-void compute_pair_forces(GrainStore& g, const NeighbourList& nl, const PackedState& packed,
+void compute_pair_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
                          const ContactTable& table, bool periodic, ForceFlags flags,
                          std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch) {
   if (periodic)
