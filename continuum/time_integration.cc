@@ -130,6 +130,12 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
     ARKStepSetMaxNumSteps(mem, p.max_steps);
     ARKStepSetMaxStep(mem, p.output_interval);
     ARKStepSetPostprocessStepFn(mem, project_accepted_step);
+    // Each stage's f from the stage equation, (z_i - a_i) / (h A_ii), not f(z_i): f(z_i)
+    // multiplies Newton's leftover error (within its tolerance) by h J, which grows as
+    // 1/dy^2, and that error entered the step and its error estimate. On 1,600 cells at
+    // rtol 1e-3 it cost 9,984 steps (982 Newton failures, a zigzag at the end nodes and a
+    // blow-up with atol 1e-3); deduced: 93 steps, the same as on 400 cells.
+    ARKStepSetDeduceImplicitRhs(mem, SUNTRUE);
   };
 
   double previous_energy = model.energy(h), previous_sigma = model.segregation_index(h);
