@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <arkode/arkode_arkstep.h>
 #include <cmath>
+#include <cstdio>
 #include <deal.II/lac/precondition.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/sundials/arkode.h>
@@ -45,6 +46,24 @@ void TimeParameters::declare(ParameterRegistry& r) {
         "total thickness H0) and the change of sigma_s over it are both below this; 0 runs "
         "to the end time. (Not the residual |dh/dt|: it amplifies the solver's O(tolerance) "
         "error by the stiffness, about 1/dy^2, and then never settles.)");
+}
+
+std::vector<std::string> invariant_violations(const IntegrationReport& report, double final_energy,
+                                              double relative_tolerance) {
+  std::vector<std::string> broken;
+  auto say = [&](const char* what, double value, const char* bound) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%s %.3g (bound %s)", what, value, bound);
+    broken.emplace_back(line);
+  };
+  for (Layer l : {big_layer, small_layer})
+    if (!(report.max_volume_error[l] <= 1e-12))
+      say(l == big_layer ? "big-layer volume error" : "small-layer volume error",
+          report.max_volume_error[l], "1e-12 relative");
+  if (!(report.min_thickness >= -1e-14)) say("min thickness", report.min_thickness, "-1e-14 d_s");
+  if (!(report.max_energy_rise <= relative_tolerance * std::abs(final_energy)))
+    say("energy rise between outputs", report.max_energy_rise, "rtol |E|");
+  return broken;
 }
 
 IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameters& p,

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace ratchet::continuum {
 
@@ -39,6 +40,13 @@ struct IntegrationReport {
   long projections = 0;                ///< accepted steps whose negative part was removed
   double max_projected_fraction = 0;   ///< largest mass moved by one projection / volume
 };
+
+/// The invariants every run is checked against, one message per one broken (empty: all hold):
+/// each layer's volume to 1e-12 relative, min h >= -1e-14, and the integrated energy rising
+/// between outputs by at most what the time error allows: dE = sum mu M dh with
+/// |dh| <= rtol |h|, so rtol |E|.
+std::vector<std::string> invariant_violations(const IntegrationReport& report, double final_energy,
+                                              double relative_tolerance);
 
 /// Called at t = 0 and every output interval with the current state.
 using Observer = std::function<void(double t, const Vector& h)>;

@@ -90,8 +90,9 @@ struct FrequencyResult {
   double rpm = 0, seconds = 0;
   continuum::IntegrationReport report;
   continuum::LayerDiagnostics final;
-  double steady_time = -1;       ///< < 0: not reached
-  double relaxation[2] = {0, 0}; ///< TwoLayerModel::relaxation_time per layer (final state)
+  double steady_time = -1;         ///< < 0: not reached
+  double relaxation[2] = {0, 0};   ///< TwoLayerModel::relaxation_time per layer (final state)
+  std::vector<std::string> broken; ///< continuum::invariant_violations (empty: all hold)
 };
 
 /// A layer that would need far longer than the run to relax (a relaxation time over 100 times
@@ -167,6 +168,10 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   r.seconds = wall_now() - t0;
   for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
 
+  r.broken = continuum::invariant_violations(r.report, model.energy(h), c.time.relative_tolerance);
+  std::string broken;
+  for (const std::string& b : r.broken) broken += (broken.empty() ? "" : "; ") + b;
+
   io::Json j, inv, shift, relax;
   auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : NAN; };
   relax.set("big", finite_or_nan(r.relaxation[big_layer]))
@@ -182,8 +187,10 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("final_energy", model.energy(h))
       .set("relative_tolerance", c.time.relative_tolerance)
       .set("positivity_projections", static_cast<long long>(r.report.projections))
-      .set("max_projected_fraction", r.report.max_projected_fraction);
-  j.set("status", "ok")
+      .set("max_projected_fraction", r.report.max_projected_fraction)
+      .set("all_hold", r.broken.empty())
+      .set("broken", broken);
+  j.set("status", r.broken.empty() ? "ok" : "invariant broken")
       .set("frequency_rpm", rpm)
       .set("cells", static_cast<int>(model.nodes() - 1))
       .set("geometry", c.model.geometry)
@@ -264,12 +271,6 @@ int run_continuum_job(const JobOptions& opt) {
               c.model.geometry.c_str(), c.channel.sections,
               c.model.cells_per_section * c.channel.sections, frequencies.size(),
               sweep ? "ies" : "y");
-  // Measured (docs/continuum.md, run time against error): above 400 cells a loose tolerance
-  // lets Newton fail at large steps and the step count becomes erratic; rtol 1e-7 is faster.
-  if (c.model.cells_per_section * c.channel.sections > 400 && c.time.relative_tolerance > 1e-7)
-    std::printf("  note: more than 400 cells with time/relative tolerance = %g: above 400 cells "
-                "rtol <= 1e-7 is usually faster (docs/continuum.md)\n",
-                c.time.relative_tolerance);
   std::vector<FrequencyResult> results;
   try {
     for (double rpm : frequencies) {
@@ -287,6 +288,8 @@ int run_continuum_job(const JobOptions& opt) {
           std::printf("    note: the %s layer relaxes on t ~ %.2g, over 100 x the time reached: "
                       "effectively frozen at this N (sigma_s is that of the state reached)\n",
                       l == big_layer ? "big" : "small", r.relaxation[l]);
+      for (const std::string& b : r.broken)
+        std::fprintf(stderr, "ratchet: N = %g rpm: invariant broken: %s\n", rpm, b.c_str());
       std::fflush(stdout);
     }
   } catch (const std::exception& e) {
@@ -321,6 +324,13 @@ int run_continuum_job(const JobOptions& opt) {
                 results[best].final.segregation_index);
   }
   std::printf("done in %.3f s; output in %s\n", wall_now() - t_start, dir.c_str());
+  // A run that broke an invariant wrote its results (to look at) but must not pass as fine.
+  for (const auto& r : results)
+    if (!r.broken.empty()) {
+      std::fprintf(stderr, "ratchet: invariants broken (see invariants in summary.json): the "
+                           "results are not trustworthy; try a tighter time/relative tolerance\n");
+      return 3;
+    }
   return 0;
 }
 

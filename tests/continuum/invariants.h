@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Test support: the invariants every continuum test checks (docs/continuum.md): each layer's volume
-// to 1e-12 relative, min h >= -1e-14, and the integrated energy rising between outputs by at most
-// what the time error allows: dE = sum mu M dh with |dh| <= rtol |h|, so rtol |E|.
+// Test support: the invariants every continuum test checks (continuum::invariant_violations:
+// volumes, min h, energy; docs/continuum.md) and an L1 distance to an exact profile.
 #include "time_integration.h"
 #include "two_layer_model.h"
 
@@ -13,10 +12,9 @@
 inline void expect_invariants(const ratchet::continuum::IntegrationReport& report,
                               const ratchet::continuum::TwoLayerModel& model,
                               const ratchet::continuum::Vector& h, double rtol) {
-  EXPECT_LT(report.max_volume_error[0], 1e-12);
-  EXPECT_LT(report.max_volume_error[1], 1e-12);
-  EXPECT_GE(report.min_thickness, -1e-14);
-  EXPECT_LE(report.max_energy_rise, rtol * std::abs(model.energy(h)));
+  for (const std::string& broken :
+       ratchet::continuum::invariant_violations(report, model.energy(h), rtol))
+    ADD_FAILURE() << "invariant broken: " << broken;
 }
 
 /// int W |h_l - exact| dy with the model's nodal (trapezoidal) weights M_i = int W phi_i.

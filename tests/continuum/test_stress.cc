@@ -6,6 +6,7 @@
 #include "two_layer_model.h"
 
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <stdexcept>
 #include <string>
@@ -23,10 +24,11 @@ struct StressCase {
   unsigned int cells = 60;
   bool left_half = false, no_big = false;
   double end_time = 2e4, output_interval = 500;
+  double rtol = 1e-6;
 };
 
 /// Runs the case; returns "" when it finished with every invariant intact, else the reason.
-std::string run(const StressCase& s) {
+std::string run(const StressCase& s, IntegrationReport* out = nullptr) {
   ClosureValues c;
   c.wall_force_small = s.push * kH0 / kLength, c.wall_force_big = 2 * c.wall_force_small;
   c.mobility_big = c.mobility_small = 1;
@@ -41,7 +43,7 @@ std::string run(const StressCase& s) {
   }
   TimeParameters time;
   time.end_time = s.end_time, time.output_interval = s.output_interval;
-  time.relative_tolerance = 1e-6, time.absolute_tolerance = 1e-9;
+  time.relative_tolerance = s.rtol, time.absolute_tolerance = 1e-3 * s.rtol;
   IntegrationReport report;
   try {
     report = integrate(model, h, time);
@@ -52,14 +54,9 @@ std::string run(const StressCase& s) {
   }
   for (double v : h)
     if (!std::isfinite(v)) return "non-finite thickness";
-  if (report.min_thickness < -1e-14)
-    return "negative thickness " + std::to_string(report.min_thickness);
-  for (int l = 0; l < 2; ++l)
-    if (report.max_volume_error[l] > 1e-12)
-      return "volume error " + std::to_string(report.max_volume_error[l]);
-  // Energy: the time error bound of the steady-state tests, rtol |E|.
-  if (report.max_energy_rise > time.relative_tolerance * std::abs(model.energy(h)) + 1e-300)
-    return "energy rose by " + std::to_string(report.max_energy_rise);
+  if (out) *out = report;
+  const auto broken = invariant_violations(report, model.energy(h), time.relative_tolerance);
+  if (!broken.empty()) return broken.front();
   return "";
 }
 
@@ -101,4 +98,38 @@ TEST(ContinuumStress, CoarsestMeshAndVeryLongTimes) {
   // failure showed the energy 0.14 above its steady value (caught by the energy check).
   s.cells = 10, s.end_time = 1e9, s.output_interval = 1e6;
   EXPECT_EQ(run(s), "");
+}
+
+TEST(ContinuumStress, StepCountDoesNotGrowWithTheMeshAtALooseTolerance) {
+  // An implicit method's step count is set by how fast the solution changes, which converges
+  // with the mesh; the mesh sets only the stiffness, which an L-stable method does not see.
+  // So 8x the cells may change it by the transients' O(dy) change, not by a factor: bound 1.5.
+  // (Computing each stage's f as f(z_i) instead of from the stage equation broke this: Newton's
+  // leftover error times h J ~ 1/dy^2 entered the step; this test then took 1,641 steps on
+  // 100 cells and 65,338 on 800, against 82 and 86.)
+  StressCase s;
+  s.diffusion = 0.01, s.rtol = 1e-3;
+  IntegrationReport coarse, fine;
+  s.cells = 100;
+  ASSERT_EQ(run(s, &coarse), "");
+  s.cells = 800;
+  ASSERT_EQ(run(s, &fine), "");
+  std::printf("steps: %ld on 100 cells, %ld on 800\n", coarse.steps, fine.steps);
+  EXPECT_LT(fine.steps, 1.5 * coarse.steps);
+}
+
+TEST(ContinuumInvariants, EachBrokenBoundIsNamed) {
+  IntegrationReport report;
+  EXPECT_TRUE(invariant_violations(report, -1.0, 1e-6).empty());
+  report.max_volume_error[small_layer] = 2e-12;
+  report.min_thickness = -1e-13;
+  report.max_energy_rise = 2e-6; // above rtol |E| = 1e-6
+  const auto broken = invariant_violations(report, -1.0, 1e-6);
+  ASSERT_EQ(broken.size(), 3u);
+  EXPECT_NE(broken[0].find("small-layer volume"), std::string::npos);
+  EXPECT_NE(broken[1].find("min thickness"), std::string::npos);
+  EXPECT_NE(broken[2].find("energy"), std::string::npos);
+  report = IntegrationReport{};
+  report.max_volume_error[big_layer] = NAN; // a NaN breaks the bound, it does not pass it
+  EXPECT_EQ(invariant_violations(report, -1.0, 1e-6).size(), 1u);
 }

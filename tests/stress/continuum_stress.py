@@ -52,7 +52,7 @@ for name, sets in cases:
     t0 = time.time()
     p = subprocess.run(args, capture_output=True, text=True, timeout=1800)
     wall = time.time() - t0
-    if p.returncode != 0:
+    if p.returncode not in (0, 3):  # 3: finished, but an invariant broke (summary.json says which)
         msg = [l for l in p.stderr.splitlines() if l.startswith("ratchet:")]
         clear = p.returncode in (1, 2) and len(msg) == 1
         failures += not clear
@@ -63,7 +63,7 @@ for name, sets in cases:
     vol = max(inv["max_volume_error_big"], inv["max_volume_error_small"])
     # The integrated energy may rise by what the time error allows: rtol |E| (see the tests).
     rise = inv["max_energy_rise"] / (inv["relative_tolerance"] * max(abs(inv["final_energy"]), 1e-300))
-    ok = vol <= 1e-12 and inv["min_thickness"] >= -1e-14 and rise <= 1
+    ok = inv["all_hold"]  # the bounds of continuum::invariant_violations
     failures += not ok
     print(f"| {name} | {'ok' if ok else 'INVARIANT BROKEN'}{'' if s['steady'] else ' (not steady)'} | "
           f"{s['segregation_index']:.4f} | {s['steps']} | {wall:.2f} | {vol:.1e} | "
