@@ -116,11 +116,15 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
                                  dealii::update_quadrature_points | dealii::update_JxW_values);
   std::vector<dealii::types::global_dof_index> local(fe_.dofs_per_cell);
   std::vector<double> width_weight(n, 0.0);
+  // The push's potential int_0^y g, cell by cell from the left (the cells of a 1D mesh from
+  // subdivided_hyper_rectangle run left to right); g is sampled inside cells, like W.
+  push_coordinate_.assign(n, 0.0);
   for (const auto& cell : dofs_.active_cell_iterators()) {
     cell->get_dof_indices(local);
     values.reinit(cell);
-    double k = 0;
+    double k = 0, push = 0;
     for (unsigned int q = 0; q < gauss.size(); ++q) {
+      push += profile.push_weight(values.quadrature_point(q)[0]) * values.JxW(q);
       const double W = profile.width(values.quadrature_point(q)[0]);
       for (unsigned int a = 0; a < local.size(); ++a) {
         lumped_mass_[local[a]] += W * values.shape_value(a, q) * values.JxW(q);
@@ -128,6 +132,9 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
       }
       k -= W * values.shape_grad(0, q)[0] * values.shape_grad(1, q)[0] * values.JxW(q);
     }
+    if (!(y_[local[1]] > y_[local[0]]) || (!edges_.empty() && edges_.back().j != local[0]))
+      throw std::logic_error("continuum mesh: cells not ordered left to right");
+    push_coordinate_[local[1]] = push_coordinate_[local[0]] + push;
     edges_.push_back({static_cast<unsigned int>(local[0]), static_cast<unsigned int>(local[1]), k});
   }
   for (unsigned int i = 0; i < n; ++i) node_width_[i] = lumped_mass_[i] / width_weight[i];
@@ -168,7 +175,7 @@ double TwoLayerModel::potential(const Vector& h, Layer l, unsigned int i) const 
   const double head = l == big_layer ? hb + hs : hs + c_.pressure_ratio() * hb;
   const double own = l == big_layer ? hb : hs;
   const double ew = entropy_weight(l);
-  return Kg * head - force(l) * y_[i] +
+  return Kg * head - force(l) * push_coordinate_[i] +
          (ew > 0 ? ew * std::log(std::max(own, 0.0) + kLogFloor) : 0);
 }
 
@@ -257,7 +264,8 @@ double TwoLayerModel::energy(const Vector& h) const {
   };
   double E = 0;
   for (unsigned int i = 0; i < nodes(); ++i) {
-    const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)], y = y_[i];
+    const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)];
+    const double y = push_coordinate_[i];
     const double e = r * (0.5 * Kg * hb * hb - c_.wall_force_big * y * hb) + 0.5 * Kg * hs * hs -
                      c_.wall_force_small * y * hs + r * Kg * hb * hs +
                      r * entropy_weight(big_layer) * phi(hb) +

@@ -33,6 +33,10 @@ struct ChannelProfile {
   double length = 1;
   std::function<double(double)> width = [](double) { return 1.0; };
   std::vector<double> breaks;
+  /// Where along y the wall push acts, relative to its mean: layer l feels f_l g(y), with
+  /// (1/L) int g dy = 1 so that f_l stays the channel-averaged push the closures give. 1 for
+  /// the homogenised channel; the width-resolved one pushes where the sidewalls slant.
+  std::function<double(double)> push_weight = [](double) { return 1.0; };
   static ChannelProfile uniform(double length, double width = 1.0);
   double area() const; ///< int W dy
 };
@@ -79,8 +83,9 @@ public:
   double centroid(const Vector& h, Layer l) const;
   /// sigma_s = 2 (y_b^c - y_s^c) / L, the DEM's definition.
   double segregation_index(const Vector& h) const;
-  /// E = int r (K g h_b^2/2 - f_b y h_b) + K g h_s^2/2 - f_s y h_s + r K g h_b h_s
+  /// E = int r (K g h_b^2/2 - f_b G h_b) + K g h_s^2/2 - f_s G h_s + r K g h_b h_s
   ///       + r (D_b/m_b) phi(h_b) + (D_s/m_s) phi(h_s),  phi(h) = (h+e) ln(h+e) - h,
+  /// G(y) = int_0^y g (y itself for a uniform push),
   /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
@@ -116,7 +121,8 @@ private:
   dealii::FE_Q<1> fe_;
   dealii::DoFHandler<1> dofs_;
   std::vector<double> y_, lumped_mass_, node_width_;
-  double area_ = 0; ///< sum of the lumped masses: int W dy
+  std::vector<double> push_coordinate_; ///< int_0^y g: the wall push's potential is -f_l times it
+  double area_ = 0;                     ///< sum of the lumped masses: int W dy
   std::vector<Edge> edges_;
   mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
   Source source_;

@@ -5,6 +5,9 @@
 #include "parameter_file.h"
 #include "units.h"
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <memory>
 
 namespace ratchet::io {
@@ -91,6 +94,42 @@ std::vector<double> ContinuumCase::frequencies() const {
   return sweep.frequencies.empty() ? std::vector<double>{shaking.frequency_rpm} : sweep.frequencies;
 }
 
+namespace {
+/// Where the width-resolved channel is pushed: the push comes from the shaking against the
+/// slanted sidewalls, each wall's share along y set by its inward normal's axial part, which
+/// for both walls together is W'(y). So g(y) = W'(y) / (mean of W' over the channel), W' taken
+/// on the smooth stretches between breaks (a step is no wall the grains are pushed along).
+/// On the paper's sawtooth, regular or staggered, every stretch widens alike and g = 1; a
+/// polyline channel's straight stretches get no push.
+std::function<double(double)> slanted_wall_push(const dem::ChannelGeometry& g,
+                                                const std::vector<double>& breaks) {
+  std::vector<double> knots{0.0};
+  for (double b : breaks)
+    if (b > 0 && b < g.length()) knots.push_back(b);
+  knots.push_back(g.length());
+  std::sort(knots.begin(), knots.end());
+  std::vector<double> slope(knots.size() - 1);
+  double widening = 0;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const double a = knots[k], span = knots[k + 1] - a;
+    if (span <= 0) continue;
+    slope[k] = (g.width(a + 0.75 * span) - g.width(a + 0.25 * span)) / (0.5 * span); // W linear
+    widening += slope[k] * span;
+  }
+  if (!(std::abs(widening) > 1e-9 * g.length()))
+    throw ParameterError("model/geometry = width resolved: the sidewalls of this channel do not "
+                         "widen it on balance (mean W' = " +
+                         io::format_number(widening / g.length()) +
+                         "), so the closures' mean wall push has nowhere to act (allowed: a "
+                         "channel with slanted sidewalls, or model/geometry = homogenised)");
+  const double mean = widening / g.length();
+  return [knots, slope, mean](double y) {
+    const auto k = std::upper_bound(knots.begin() + 1, knots.end() - 1, y) - knots.begin() - 1;
+    return slope[static_cast<std::size_t>(k)] / mean;
+  };
+}
+} // namespace
+
 continuum::ChannelProfile ContinuumCase::profile() const {
   auto geometry = std::make_shared<dem::ChannelGeometry>(channel);
   continuum::ChannelProfile p;
@@ -104,6 +143,7 @@ continuum::ChannelProfile ContinuumCase::profile() const {
   } else {
     p.width = [geometry](double y) { return geometry->width(y); };
     p.breaks = geometry->width_breaks();
+    p.push_weight = slanted_wall_push(*geometry, p.breaks);
   }
   return p;
 }
@@ -129,6 +169,7 @@ void ContinuumCase::prepare(const std::string& case_dir) {
     if (n <= 0)
       throw ParameterError("shaking/frequency = " + format_number(n) +
                            " must be > 0 (allowed (0, 10000] rpm)");
+  profile(); // a width-resolved channel without slanted walls is rejected here, before any run
 }
 
 } // namespace ratchet::io

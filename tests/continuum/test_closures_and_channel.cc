@@ -202,3 +202,36 @@ TEST(WidthResolvedChannel, SingleLayerReachesTheWeightedWedge) {
     previous = error;
   }
 }
+
+// A channel whose left half widens (W = 4 + 0.6 y) and right half is straight (W = 10), with
+// the push where the walls slant: g = 2 on the left half, 0 on the right (mean 1). Single
+// layer, D = 0, enough grains to stay wet: the steady potential K h - f G(y) is constant,
+// G = int g, so h rises by 2 f per unit length on the left half and is flat on the right. The
+// discrete steady state has the same property exactly (equal nodal potentials, G exact at
+// the nodes), so the bound is the steady stop's distance to it, well below 1e-4 against a
+// slope change of f = 0.1 (1.0 over the straight half) if the weight were ignored.
+TEST(WidthResolvedChannel, WallPushOnlyWhereTheWallsSlant) {
+  ChannelProfile p;
+  p.length = 20;
+  p.width = [](double y) { return y < 10 ? 4 + 0.6 * y : 10.0; };
+  p.breaks = {10.0};
+  p.push_weight = [](double y) { return y < 10 ? 2.0 : 0.0; };
+  ClosureValues c;
+  const double f = 0.1;
+  c.wall_force_small = f, c.mobility_small = 1, c.mobility_big = 1, c.pressure_factor = 0.5;
+  TwoLayerModel model(p, 40, c);
+  Vector h = model.make_state(0.0, 3.0);
+  TimeParameters time;
+  time.end_time = 1e5, time.output_interval = 200, time.steady_tolerance = 1e-8;
+  time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+  const auto report = integrate(model, h, time);
+  EXPECT_TRUE(report.steady);
+  expect_invariants(report, model, h, time.relative_tolerance);
+  const auto hs = [&](unsigned int i) { return h[model.index(small_layer, i)]; };
+  for (unsigned int i = 0; i < model.nodes(); ++i)
+    ASSERT_GT(hs(i), 0.1) << "dry at node " << i << ": the closed form needs a wet layer";
+  const unsigned int mid = model.nodes() / 2, last = model.nodes() - 1;
+  ASSERT_NEAR(model.node_positions()[mid], 10.0, 1e-12);
+  EXPECT_NEAR(hs(mid) - hs(0), 2 * f * 10, 1e-4);
+  EXPECT_NEAR(hs(last) - hs(mid), 0.0, 1e-4);
+}

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `ratchet continuum`: bad input gets one clear error line and exit code 2 with no output
 // folder; a run writes every output it promises; a sweep names the best frequency.
+#include "continuum_case.h"
 #include "continuum_job.h"
+#include "parameter_file.h"
 
 #include <filesystem>
 #include <fstream>
@@ -83,6 +85,46 @@ TEST(ContinuumJob, SweepReportsTheBestFrequency) {
   for (const char* sub : {"N90", "N100", "N110"})
     EXPECT_TRUE(fs::exists(o.dir / sub / "summary.json")) << sub;
   EXPECT_NE(read(o.dir / "summary.json").find("\"best_frequency_rpm\""), std::string::npos);
+}
+
+/// The width-resolved channel of a case (layout etc. as overrides), prepared.
+continuum::ChannelProfile width_resolved(std::vector<std::string> overrides) {
+  io::ParameterFile file;
+  io::ContinuumCase c;
+  c.declare(file);
+  overrides.push_back("model/geometry=width resolved");
+  for (const auto& o : overrides) file.apply_override(o);
+  c.prepare("");
+  return c.profile();
+}
+
+// The push acts where the sidewalls slant, in proportion to W' (continuum_case.cc), with mean
+// 1. On the paper's channels every stretch widens alike, so g = 1 to round-off; on a polyline
+// with a straight stretch g = 0 there and L / (slanted length) elsewhere, exactly (W is linear
+// between vertices); walls that do not widen the channel on balance are rejected.
+TEST(ContinuumCase, WallPushActsOnTheSlantedSidewalls) {
+  for (const char* layout : {"regular", "staggered"}) {
+    const continuum::ChannelProfile p = width_resolved({std::string("channel/layout=") + layout});
+    for (int k = 1; k < 200; ++k) {
+      const double y = p.length * (k + 0.37) / 201;
+      EXPECT_NEAR(p.push_weight(y), 1.0, 1e-9) << layout << " at y = " << y;
+    }
+  }
+  const fs::path walls = fs::path(::testing::TempDir()) / "ratchet_half_straight.txt";
+  std::ofstream(walls) << "left -2 0\nleft -5 10\nleft -5 20\nright 2 0\nright 5 10\nright 5 20\n";
+  const continuum::ChannelProfile p =
+      width_resolved({"channel/layout=polyline file", "channel/sidewall file=" + walls.string(),
+                      "channel/sections=2"});
+  EXPECT_NEAR(p.push_weight(3.0), 2.0, 1e-12);  // slanted half: L / (L/2)
+  EXPECT_NEAR(p.push_weight(15.0), 0.0, 1e-12); // straight half: no push
+  std::ofstream(walls) << "left -2 0\nleft -2 20\nright 2 0\nright 2 20\n";
+  try {
+    width_resolved({"channel/layout=polyline file", "channel/sidewall file=" + walls.string(),
+                    "channel/sections=2"});
+    ADD_FAILURE() << "a straight channel was accepted";
+  } catch (const io::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("model/geometry"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace

@@ -28,10 +28,15 @@ cases += [(f"diffusion D = {d:g}", [f"closures/diffusion big={d}", f"closures/di
 cases += [(f"r = {r}", [f"closures/pressure factor={r}"]) for r in (0, 0.5, 0.9, 0.999)]
 cases += [(f"initial {s}", [f"model/initial layers={s}"]) for s in ("left half", "jump")]
 cases += [("no big grains", ["grains/big count=0"]), ("no small grains", ["grains/small count=0"])]
-cases += [(f"{5 * n} cells", [f"model/cells per section={n}"]) for n in (2, 400)]
-# 10,000 cells to steady state would take hours (the step count grows with the mesh, see
-# docs/continuum.md): the first 2,000 time units only.
-cases += [("10000 cells, t <= 2000", ["model/cells per section=2000", "time/end time=2000"])]
+cases += [(f"{5 * n} cells", [f"model/cells per section={n}"]) for n in (2, 400, 2000)]
+# Loose tolerances on a fine mesh (superlinear in the cells until session 5, docs/continuum.md),
+# and atol = rtol, which once let a boundary node blow up.
+cases += [("2000 cells, rtol 1e-3", ["model/cells per section=400", "time/relative tolerance=1e-3",
+                                     "time/absolute tolerance=1e-6", "time/steady tolerance=1e-2"]),
+          ("2000 cells, rtol = atol = 1e-3", ["model/cells per section=400",
+                                              "time/relative tolerance=1e-3",
+                                              "time/absolute tolerance=1e-3",
+                                              "time/steady tolerance=1e-2"])]
 cases += [("end time 1e9", ["time/end time=1e9", "time/output interval=1e6", "time/steady tolerance=0"])]
 cases += [("B = 100, left half, D = 0", push(100) + ["model/initial layers=left half",
                                                      "closures/diffusion big=0", "closures/diffusion small=0"]),
