@@ -40,7 +40,8 @@ const char* kUsage =
     "  --help, -h                this text\n"
     "  --version                 the version\n"
     "\n"
-    "Exit codes: 0 success, 1 runtime or numerical failure, 2 usage or parameter error.\n";
+    "Exit codes: 0 success, 1 runtime or numerical failure, 2 usage or parameter error,\n"
+    "3 continuum run finished with a broken invariant (see its summary.json).\n";
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "ratchet: %s\n(see ratchet --help)\n", msg.c_str());
