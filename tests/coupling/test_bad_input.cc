@@ -21,7 +21,12 @@ struct Outcome {
 
 Outcome run_with(const std::string& prm_text, std::vector<std::string> overrides = {},
                  std::string case_file = "") {
-  const fs::path base = fs::path(::testing::TempDir()) / "ratchet_bad_input";
+  // One folder per test: ctest runs the tests of this file in parallel processes, and a
+  // shared case file was once overwritten by a neighbour between writing and reading it.
+  const fs::path base =
+      fs::path(::testing::TempDir()) /
+      ("ratchet_bad_input_" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::create_directories(base);
   const fs::path dir = base / "out";
   fs::remove_all(dir);
