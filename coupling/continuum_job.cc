@@ -108,8 +108,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   const double t0 = wall_now();
   const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
   const continuum::ChannelProfile profile = c.profile();
-  const unsigned int cells =
-      static_cast<unsigned int>(c.model.cells_per_section * c.channel.sections);
+  const auto cells = static_cast<unsigned int>(c.model.cells(c.channel.sections));
   continuum::TwoLayerModel model(profile, cells, closures);
   continuum::Vector h = c.initial_state(model);
   dem::ShakingParameters shaking = c.shaking;
@@ -269,7 +268,7 @@ int run_continuum_job(const JobOptions& opt) {
   const bool sweep = frequencies.size() > 1;
   std::printf("Ratchet %s continuum: %s, %d sections, %d cells, %zu frequenc%s\n", kVersion,
               c.model.geometry.c_str(), c.channel.sections,
-              c.model.cells_per_section * c.channel.sections, frequencies.size(),
+              static_cast<int>(c.model.cells(c.channel.sections)), frequencies.size(),
               sweep ? "ies" : "y");
   std::vector<FrequencyResult> results;
   try {

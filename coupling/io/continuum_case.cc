@@ -19,6 +19,9 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "channel's width W(y) (sawtooth, steps at section ends, stagger, polylines).");
   r.add("cells per section", cells_per_section, "-", 1, 100000,
         "Q1 elements per section (the mesh has a node at every step and kink of W).");
+  r.add("refinements", refinements, "-", 0, 12,
+        "Global refinements of that mesh, each halving every cell (convergence studies): "
+        "cells per section x 2^refinements per section.");
   r.add_choice("initial layers", initial_layers, {"flat", "left half", "jump"},
                "Layers at t = 0, both of uniform composition: flat: uniform thickness; left "
                "half: all grains in y < L_t/2, the right half dry; jump: thickness 1.5 H on the "
@@ -169,6 +172,10 @@ void ContinuumCase::prepare(const std::string& case_dir) {
     if (n <= 0)
       throw ParameterError("shaking/frequency = " + format_number(n) +
                            " must be > 0 (allowed (0, 10000] rpm)");
+  if (model.cells(channel.sections) > 2000000)
+    throw ParameterError("model/cells per section x channel/sections x 2^model/refinements = " +
+                         std::to_string(model.cells(channel.sections)) +
+                         " cells (allowed: at most 2000000)");
   profile(); // a width-resolved channel without slanted walls is rejected here, before any run
 }
 

@@ -18,9 +18,14 @@ namespace ratchet::io {
 
 struct ContinuumModelParameters {
   std::string geometry = "homogenised"; ///< homogenised | width resolved
-  int cells_per_section = 10; ///< the benchmark's choice (docs/continuum.md)
-  std::string initial_layers = "flat"; ///< flat | left half | jump
+  int cells_per_section = 10;           ///< the benchmark's choice (docs/continuum.md)
+  int refinements = 0;                  ///< global refinements: each halves every cell
+  std::string initial_layers = "flat";  ///< flat | left half | jump
   void declare(ParameterRegistry& r);
+  /// Cells of the whole mesh: cells per section x sections x 2^refinements.
+  long cells(int sections) const {
+    return static_cast<long>(cells_per_section) * sections << refinements;
+  }
 };
 
 struct ContinuumOutputParameters {

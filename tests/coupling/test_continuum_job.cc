@@ -60,6 +60,9 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
                      {"/no/table.csv"});
   expect_clear_error(run({"model/cells per section=0"}, "cells"), {"model/cells per section", "0"});
   expect_clear_error(run({"sweep/frequencies=90, x"}, "sweep"), {"sweep/frequencies", "x"});
+  expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
+  expect_clear_error(run({"model/cells per section=100000", "model/refinements=3"}, "huge"),
+                     {"model/refinements", "4000000", "2000000"});
 }
 
 TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {
@@ -70,11 +73,19 @@ TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {
     EXPECT_TRUE(fs::exists(o.dir / f)) << f;
   const std::string summary = read(o.dir / "summary.json");
   for (const char* key : {"\"segregation_index\"", "\"scaled_shift\"", "\"pressure_gradient\"",
-                          "\"kappa\"", "\"time_to_steady\"", "\"max_volume_error_small\""})
+                          "\"kappa\"", "\"time_to_steady\"", "\"max_volume_error_small\"",
+                          "\"all_hold\": true", "\"status\": \"ok\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
   // The time series has a row per output (every 500 up to 3000: 7 rows) after two header lines.
   const std::string series = read(o.dir / "time_series.csv");
   EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 2 + 7);
+}
+
+TEST(ContinuumJob, RefinementsHalveEveryCell) {
+  const Outcome o = run({"model/cells per section=3", "model/refinements=2", "output/fields=false"},
+                        "refinements");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(read(o.dir / "summary.json").find("\"cells\": 60"), std::string::npos); // 3 x 5 x 4
 }
 
 TEST(ContinuumJob, SweepReportsTheBestFrequency) {
