@@ -84,13 +84,16 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   IntegrationReport report;
   const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
   const double scale = std::max(1e-300, (volume0[0] + volume0[1]) / model.length());
-  // Positivity. No guard on the Newton iterates: ARKode can retry a step only when a failure
-  // comes from inside the nonlinear solve; a failing first (explicit) stage is fatal, and
-  // deal.II 9.4 then calls ARKode again and again at the same time (seen with D = 1e-2).
-  // Instead, an accepted step (a combination of stages, which may dip below zero by about the
-  // tolerance near a contact line) has each layer's negative part removed and taken, in
-  // proportion, from its positive nodes: mass stays exact, h >= 0, and the change is of the
-  // size of the error.
+  // Positivity, in two parts. (1) A Newton iterate with a thickness below -max(atol, e), e the
+  // log floor (beyond what the error test allows at h = 0, and more than a millionth of a
+  // grain), is a recoverable failure: ARKode cuts the step and retries. (-atol alone rejected
+  // the tolerance-level dips of dry nodes: 110,895 retries on 1,600 cells at rtol 1e-9.) Only the
+  // implicit stages see it: each step starts from a projected state, and the stage derivatives are
+  // deduced, not re-evaluated (an unrecoverable failure there made deal.II 9.4 call ARKode again
+  // and again at the same time, seen with D = 1e-2 before). (2) The accepted step may still dip
+  // below zero by about the tolerance near a contact line (Newton's last correction is not
+  // evaluated): each layer's negative part is removed and taken, in proportion, from its positive
+  // nodes, so mass stays exact, h >= 0, and the change is of the size of the error.
   std::function<void(Vector&)> projection = [&](Vector& y) {
     for (Layer l : {big_layer, small_layer}) {
       const double moved = model.project_to_nonnegative(y, l);
@@ -103,9 +106,15 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
   };
   const ProjectionScope scope(&projection);
 
+  const double positivity_slack = std::max(p.absolute_tolerance, TwoLayerModel::kLogFloor);
   ode.implicit_function = [&](double t, const Vector& y, Vector& f) -> int {
     for (double v : y)
       if (!std::isfinite(v)) return -1; // fatal: reported by the stall check below
+    for (double v : y)
+      if (v < -positivity_slack) {
+        ++report.positivity_rejections;
+        return 1;
+      }
     model.rhs(y, f);
     model.add_source(t, f);
     return 0;

@@ -185,6 +185,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("max_energy_rise", r.report.max_energy_rise)
       .set("final_energy", model.energy(h))
       .set("relative_tolerance", c.time.relative_tolerance)
+      .set("positivity_rejections", static_cast<long long>(r.report.positivity_rejections))
       .set("positivity_projections", static_cast<long long>(r.report.projections))
       .set("max_projected_fraction", r.report.max_projected_fraction)
       .set("all_hold", r.broken.empty())
