@@ -37,9 +37,9 @@ struct IntegrationReport {
   double min_thickness = 0;            ///< over all outputs
   double max_energy_rise = 0;          ///< largest E(t_k) - E(t_{k-1}) > 0 between outputs
   double residual = 0;                 ///< |dh/dt|_inf L / H0 at the last output
-  long positivity_rejections = 0;      ///< Newton iterates below -atol, retried with a smaller step
-  long projections = 0;                ///< accepted steps whose negative part was removed
-  double max_projected_fraction = 0;   ///< largest mass moved by one projection / volume
+  long positivity_rejections = 0;    ///< Newton iterates below -max(atol, log floor): step retried
+  long projections = 0;              ///< accepted steps whose negative part was removed
+  double max_projected_fraction = 0; ///< largest mass moved by one projection / volume
 };
 
 /// The invariants every run is checked against, one message per one broken (empty: all hold):
