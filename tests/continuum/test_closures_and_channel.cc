@@ -135,6 +135,16 @@ ChannelProfile sawtooth() {
   return p;
 }
 
+/// Integrates at rtol 1e-8 until the steady stop; checks it got there with the invariants intact.
+void run_to_steady_state(TwoLayerModel& model, Vector& h, double steady_tolerance) {
+  TimeParameters time;
+  time.end_time = 1e5, time.output_interval = 200, time.steady_tolerance = steady_tolerance;
+  time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+  const auto report = integrate(model, h, time);
+  EXPECT_TRUE(report.steady);
+  expect_invariants(report, model, h, time.relative_tolerance);
+}
+
 } // namespace
 
 TEST(WidthResolvedChannel, AreasAndLakeAtRest) {
@@ -186,12 +196,7 @@ TEST(WidthResolvedChannel, SingleLayerReachesTheWeightedWedge) {
   for (unsigned int cells : {20u, 40u, 80u}) {
     TwoLayerModel model(p, cells, c);
     Vector h = model.make_state(0.0, V / p.area());
-    TimeParameters time;
-    time.end_time = 1e5, time.output_interval = 200, time.steady_tolerance = 1e-7;
-    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-    const auto report = integrate(model, h, time);
-    EXPECT_TRUE(report.steady);
-    expect_invariants(report, model, h, time.relative_tolerance);
+    run_to_steady_state(model, h, 1e-7);
     const double error =
         l1_distance(model, h, small_layer, [&](double y) { return std::max(0.0, f * (y - yc)); }) /
         V;
@@ -221,12 +226,7 @@ TEST(WidthResolvedChannel, WallPushOnlyWhereTheWallsSlant) {
   c.wall_force_small = f, c.mobility_small = 1, c.mobility_big = 1, c.pressure_factor = 0.5;
   TwoLayerModel model(p, 40, c);
   Vector h = model.make_state(0.0, 3.0);
-  TimeParameters time;
-  time.end_time = 1e5, time.output_interval = 200, time.steady_tolerance = 1e-8;
-  time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-  const auto report = integrate(model, h, time);
-  EXPECT_TRUE(report.steady);
-  expect_invariants(report, model, h, time.relative_tolerance);
+  run_to_steady_state(model, h, 1e-8);
   const auto hs = [&](unsigned int i) { return h[model.index(small_layer, i)]; };
   for (unsigned int i = 0; i < model.nodes(); ++i)
     ASSERT_GT(hs(i), 0.1) << "dry at node " << i << ": the closed form needs a wet layer";
