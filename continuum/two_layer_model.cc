@@ -47,13 +47,21 @@ ChannelProfile ChannelProfile::uniform(double length, double width) {
   return p;
 }
 
+std::vector<double> ChannelProfile::knots() const {
+  std::vector<double> k{0.0};
+  for (double b : breaks)
+    if (b > 1e-12 * length && b < length * (1 - 1e-12)) k.push_back(b);
+  k.push_back(length);
+  std::sort(k.begin(), k.end());
+  k.erase(
+      std::unique(k.begin(), k.end(), [&](double a, double b) { return b - a < 1e-12 * length; }),
+      k.end());
+  return k;
+}
+
 double ChannelProfile::area() const {
   // Exact for W linear between breaks (Gauss, 2 points on each of 64 pieces per interval).
-  std::vector<double> knots{0.0};
-  for (double b : breaks)
-    if (b > 0 && b < length) knots.push_back(b);
-  knots.push_back(length);
-  std::sort(knots.begin(), knots.end());
+  const std::vector<double> knots = this->knots();
   const dealii::QGauss<1> gauss(2);
   double a = 0;
   for (std::size_t k = 0; k + 1 < knots.size(); ++k)
@@ -69,14 +77,7 @@ double ChannelProfile::area() const {
 namespace {
 /// Cell sizes for about `cells` elements over [0, L] with a node at every break.
 std::vector<double> cell_sizes(const ChannelProfile& p, unsigned int cells) {
-  std::vector<double> knots{0.0};
-  for (double b : p.breaks)
-    if (b > 1e-12 * p.length && b < p.length * (1 - 1e-12)) knots.push_back(b);
-  knots.push_back(p.length);
-  std::sort(knots.begin(), knots.end());
-  knots.erase(std::unique(knots.begin(), knots.end(),
-                          [&](double a, double b) { return b - a < 1e-12 * p.length; }),
-              knots.end());
+  const std::vector<double> knots = p.knots();
   const double target = p.length / cells;
   std::vector<double> sizes;
   for (std::size_t k = 0; k + 1 < knots.size(); ++k) {

@@ -39,6 +39,8 @@ struct ChannelProfile {
   std::function<double(double)> push_weight = [](double) { return 1.0; };
   static ChannelProfile uniform(double length, double width = 1.0);
   double area() const; ///< int W dy
+  /// 0, the breaks inside (0, L) and L, sorted, without duplicates: W is smooth between them.
+  std::vector<double> knots() const;
 };
 
 /// Mass balance d/dt (W h_l) + d/dy (W q_l) = 0 for both layers, discretised as above with

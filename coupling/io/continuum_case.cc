@@ -104,28 +104,23 @@ namespace {
 /// on the smooth stretches between breaks (a step is no wall the grains are pushed along).
 /// On the paper's sawtooth, regular or staggered, every stretch widens alike and g = 1; a
 /// polyline channel's straight stretches get no push.
-std::function<double(double)> slanted_wall_push(const dem::ChannelGeometry& g,
-                                                const std::vector<double>& breaks) {
-  std::vector<double> knots{0.0};
-  for (double b : breaks)
-    if (b > 0 && b < g.length()) knots.push_back(b);
-  knots.push_back(g.length());
-  std::sort(knots.begin(), knots.end());
+std::function<double(double)> slanted_wall_push(const continuum::ChannelProfile& p) {
+  const std::vector<double> knots = p.knots();
   std::vector<double> slope(knots.size() - 1);
   double widening = 0;
   for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
     const double a = knots[k], span = knots[k + 1] - a;
     if (span <= 0) continue;
-    slope[k] = (g.width(a + 0.75 * span) - g.width(a + 0.25 * span)) / (0.5 * span); // W linear
+    slope[k] = (p.width(a + 0.75 * span) - p.width(a + 0.25 * span)) / (0.5 * span); // W linear
     widening += slope[k] * span;
   }
-  if (!(std::abs(widening) > 1e-9 * g.length()))
+  if (!(std::abs(widening) > 1e-9 * p.length))
     throw ParameterError("model/geometry = width resolved: the sidewalls of this channel do not "
                          "widen it on balance (mean W' = " +
-                         io::format_number(widening / g.length()) +
+                         io::format_number(widening / p.length) +
                          "), so the closures' mean wall push has nowhere to act (allowed: a "
                          "channel with slanted sidewalls, or model/geometry = homogenised)");
-  const double mean = widening / g.length();
+  const double mean = widening / p.length;
   return [knots, slope, mean](double y) {
     const auto k = std::upper_bound(knots.begin() + 1, knots.end() - 1, y) - knots.begin() - 1;
     return slope[static_cast<std::size_t>(k)] / mean;
@@ -146,7 +141,7 @@ continuum::ChannelProfile ContinuumCase::profile() const {
   } else {
     p.width = [geometry](double y) { return geometry->width(y); };
     p.breaks = geometry->width_breaks();
-    p.push_weight = slanted_wall_push(*geometry, p.breaks);
+    p.push_weight = slanted_wall_push(p);
   }
   return p;
 }
