@@ -33,6 +33,18 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Every include is path-qualified from the project root ("dem/grain_store.h"), generated
+# headers from the build root ("coupling/version.h").
+include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+
+# Targets that use deal.II get its flags, definitions and the library of the build type (the
+# debug library, with its assertions, in a Debug build). deal_ii_setup_target links with the
+# plain target_link_libraries signature, so these targets use it too.
+function(ratchet_use_dealii target)
+  deal_ii_setup_target(${target})
+endfunction()
+
+add_subdirectory(coupling/base)
 add_subdirectory(dem)
 add_subdirectory(continuum)
 add_subdirectory(coupling)

@@ -6,8 +6,5 @@ add_library(ratchet_continuum
   time_integration.cc
   two_layer_model.cc
 )
-# The parameter registry interface is shared with the DEM core (a header without deal.II).
-target_include_directories(ratchet_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                                    ${PROJECT_SOURCE_DIR}/dem)
-target_include_directories(ratchet_continuum SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
-target_link_libraries(ratchet_continuum PUBLIC ${DEAL_II_LIBRARIES_RELEASE} MPI::MPI_C)
+ratchet_use_dealii(ratchet_continuum)
+target_link_libraries(ratchet_continuum ratchet_base MPI::MPI_C)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "closures.h"
+#include "continuum/closures.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -4,7 +4,7 @@
 // in the shaking frequency N. b = big grains (top layer), s = small grains (bottom layer).
 // Nondimensional in d_s, rho_s, g.
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "layer_diagnostics.h"
+#include "continuum/layer_diagnostics.h"
+
+#include "coupling/base/least_squares.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,14 +49,12 @@ LayerDiagnostics diagnose(const TwoLayerModel& model, const Vector& h, int secti
       area[s] += a;
     }
   }
-  double sy = 0, sp = 0, syy = 0, syp = 0;
+  std::vector<double> centres;
   for (int s = 0; s < sections; ++s) {
-    const double p = area[s] > 0 ? force[s] / area[s] : 0, yc = (s + 0.5) * Ls;
-    d.section_pressure.push_back(p);
-    sy += yc, sp += p, syy += yc * yc, syp += yc * p;
+    d.section_pressure.push_back(area[s] > 0 ? force[s] / area[s] : 0);
+    centres.push_back((s + 0.5) * Ls);
   }
-  const double denominator = sections * syy - sy * sy;
-  d.pressure_gradient = sections > 1 ? (sections * syp - sy * sp) / denominator : 0;
+  d.pressure_gradient = fitted_slope(centres, d.section_pressure);
   d.scaled_gradient = drive > 0 ? d.pressure_gradient / drive : 0;
   d.kappa = d.scaled_gradient != 0 ? 1.0 / d.scaled_gradient : 0;
   return d;

@@ -3,7 +3,7 @@
 // The paper's diagnostics computed from the two layers, with the DEM's definitions: bulk
 // segregation index, scaled axial shift, interfacial pressure per section and its gradient.
 
-#include "two_layer_model.h"
+#include "continuum/two_layer_model.h"
 
 #include <vector>
 

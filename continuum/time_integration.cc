@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "time_integration.h"
+#include "continuum/time_integration.h"
 
 #include <algorithm>
 #include <arkode/arkode_arkstep.h>

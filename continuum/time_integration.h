@@ -4,8 +4,8 @@
 // 9.4's wrapper): an ESDIRK method with Newton; each Newton system (I - gamma J) x = b is solved
 // with a sparse LU of the assembled I - gamma J (exact Jacobian, refreshed when ARKode asks).
 
-#include "parameter_registry.h"
-#include "two_layer_model.h"
+#include "continuum/two_layer_model.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <functional>
 #include <string>

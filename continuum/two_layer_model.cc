@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "two_layer_model.h"
+#include "continuum/two_layer_model.h"
 
 #include <algorithm>
 #include <cmath>

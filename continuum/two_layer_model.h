@@ -8,7 +8,7 @@
 // flux out of a node carries that node's thickness), is well balanced (constant mu gives zero
 // flux exactly) and dissipates the energy E below for any r in [0, 1].
 
-#include "closures.h"
+#include "continuum/closures.h"
 
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "continuum_job.h"
+#include "coupling/continuum_job.h"
 
-#include "checkpoint.h"
-#include "continuum_case.h"
-#include "json_writer.h"
-#include "layer_diagnostics.h"
-#include "parameter_file.h"
-#include "units.h"
-#include "version.h"
+#include "continuum/layer_diagnostics.h"
+#include "coupling/base/atomic_file.h"
+#include "coupling/base/units.h"
+#include "coupling/io/continuum_case.h"
+#include "coupling/io/json_writer.h"
+#include "coupling/io/parameter_file.h"
+#include "coupling/version.h"
+#include "dem/checkpoint.h"
 
 #include <chrono>
 #include <cmath>
@@ -74,11 +75,11 @@ public:
     std::snprintf(name, sizeof name, "fields_%05zu.vtu", records_.size());
     std::ostringstream vtu;
     out.write_vtu(vtu);
-    dem::write_file_atomically((dir_ / name).string(), vtu.str());
+    write_file_atomically((dir_ / name).string(), vtu.str());
     records_.emplace_back(t, std::string(name));
     std::ostringstream pvd;
     dealii::DataOutBase::write_pvd_record(pvd, records_);
-    dem::write_file_atomically((dir_ / "fields.pvd").string(), pvd.str());
+    write_file_atomically((dir_ / "fields.pvd").string(), pvd.str());
   }
 
 private:
@@ -147,10 +148,10 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
   try {
     r.report = continuum::integrate(model, h, c.time, observe);
   } catch (...) {
-    dem::write_file_atomically((dir / "time_series.csv").string(), series.str());
+    write_file_atomically((dir / "time_series.csv").string(), series.str());
     throw;
   }
-  dem::write_file_atomically((dir / "time_series.csv").string(), series.str());
+  write_file_atomically((dir / "time_series.csv").string(), series.str());
   r.final = continuum::diagnose(model, h, c.channel.sections, psi, drive);
   r.steady_time = r.report.steady ? r.report.time : -1;
 
@@ -163,7 +164,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
     prof << model.node_positions()[i] << "," << model.width_at_node(i) << "," << hb << "," << hs
          << "," << hb + hs << "," << hs << "," << closures.pressure_ratio() * hb << "\n";
   }
-  dem::write_file_atomically((dir / "profile.csv").string(), prof.str());
+  write_file_atomically((dir / "profile.csv").string(), prof.str());
   r.seconds = wall_now() - t0;
   for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
 
@@ -210,7 +211,7 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("jacobian_setups", static_cast<long long>(r.report.jacobian_setups))
       .set("wall_seconds", r.seconds)
       .set("invariants", inv);
-  dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+  write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
   return r;
 }
 
@@ -263,7 +264,7 @@ int run_continuum_job(const JobOptions& opt) {
     }
   }
   fs::create_directories(dir);
-  dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
+  write_file_atomically((dir / "parameters.prm").string(), d->file.print());
 
   const auto frequencies = c.frequencies();
   const bool sweep = frequencies.size() > 1;
@@ -296,7 +297,7 @@ int run_continuum_job(const JobOptions& opt) {
     std::fprintf(stderr, "ratchet: continuum run failed: %s\n", e.what());
     io::Json j;
     j.set("status", "failed").set("error", e.what());
-    dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+    write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
     return 1;
   }
   if (sweep) {
@@ -312,14 +313,14 @@ int run_continuum_job(const JobOptions& opt) {
           << r.steady_time << "," << r.report.steps << "," << r.seconds << "\n";
       if (r.final.segregation_index > results[best].final.segregation_index) best = k;
     }
-    dem::write_file_atomically((dir / "sweep.csv").string(), csv.str());
+    write_file_atomically((dir / "sweep.csv").string(), csv.str());
     io::Json j;
     j.set("status", "ok")
         .set("best_frequency_rpm", results[best].rpm)
         .set("best_segregation_index", results[best].final.segregation_index)
         .set("frequencies", static_cast<int>(results.size()))
         .set("wall_seconds", wall_now() - t_start);
-    dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+    write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
     std::printf("best N = %g rpm (sigma_s = %.4f)\n", results[best].rpm,
                 results[best].final.segregation_index);
   }

@@ -3,7 +3,7 @@
 // `ratchet continuum`: the two-layer model at one frequency or over a frequency sweep, with
 // every output (time series, profiles, fields, summary).
 
-#include "job_options.h"
+#include "coupling/job_options.h"
 
 #include <string>
 

@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "dem_job.h"
+#include "coupling/dem_job.h"
 
-#include "checkpoint.h"
-#include "dem_case.h"
-#include "hdf5_output.h"
-#include "json_writer.h"
-#include "parameter_file.h"
-#include "run_summary.h"
-#include "version.h"
+#include "coupling/base/atomic_file.h"
+#include "coupling/io/dem_case.h"
+#include "coupling/io/hdf5_output.h"
+#include "coupling/io/json_writer.h"
+#include "coupling/io/parameter_file.h"
+#include "coupling/run_summary.h"
+#include "coupling/version.h"
+#include "dem/checkpoint.h"
 
 #include <chrono>
 #include <cmath>
@@ -160,7 +161,7 @@ int run_dem_job(const JobOptions& opt) {
       fs::remove(dir / f);
   }
   fs::create_directories(dir / "particles");
-  if (!opt.resume) dem::write_file_atomically((dir / "parameters.prm").string(), d->file.print());
+  if (!opt.resume) write_file_atomically((dir / "parameters.prm").string(), d->file.print());
 
   dem::DemSystem system(c.species, c.contact, *geometry, c.integration, c.shaking);
   OutputObserver out(dir, c.output.snapshots, opt.quiet);
@@ -219,7 +220,7 @@ int run_dem_job(const JobOptions& opt) {
                        system.time, run.cycle());
     io::Json j;
     j.set("status", "failed").set("error", e.what()).set("time", system.time);
-    dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+    write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
     out.write_series(run.state().series);
     return 1;
   }

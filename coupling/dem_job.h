@@ -2,7 +2,7 @@
 #pragma once
 // `ratchet dem`: read a case, build the initial state, shake, write every output.
 
-#include "job_options.h"
+#include "coupling/job_options.h"
 
 #include <string>
 

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "run_summary.h"
+#include "coupling/run_summary.h"
 
-#include "checkpoint.h"
-#include "json_writer.h"
-#include "version.h"
+#include "coupling/base/atomic_file.h"
+#include "coupling/io/json_writer.h"
+#include "coupling/version.h"
+#include "dem/checkpoint.h"
 
 #include <algorithm>
 #include <cmath>
@@ -96,7 +97,7 @@ void write_run_summary(const std::string& output_dir, const io::DemCase& c,
     prof << "y,pressure\n";
     const auto y = run.pressure_bin_centres(), p = run.mean_pressure_bins();
     for (std::size_t b = 0; b < p.size(); ++b) prof << y[b] << "," << p[b] << "\n";
-    dem::write_file_atomically((dir / "pressure_profile.csv").string(), prof.str());
+    write_file_atomically((dir / "pressure_profile.csv").string(), prof.str());
   }
   double max_overlap = 0;
   const int mo = series.column("max_overlap");
@@ -113,7 +114,7 @@ void write_run_summary(const std::string& output_dir, const io::DemCase& c,
                              .set("integration", times.integration)
                              .set("output", f.output_seconds));
   j.set("neighbour_list_builds", system.neighbours().builds);
-  dem::write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
+  write_file_atomically((dir / "summary.json").string(), j.str() + "\n");
 
   // End-of-run table.
   const double known = times.broad_search + times.pair_forces + times.wall_forces +

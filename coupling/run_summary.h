@@ -2,9 +2,9 @@
 #pragma once
 // The end of a DEM run: summary.json, pressure_profile.csv and the end-of-run timing table.
 
-#include "dem_case.h"
-#include "initial_state.h"
-#include "run.h"
+#include "coupling/io/dem_case.h"
+#include "dem/initial_state.h"
+#include "dem/run.h"
 
 #include <string>
 

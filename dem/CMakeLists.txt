@@ -1,25 +1,33 @@
 # SPDX-License-Identifier: MIT
-# The DEM core: plain C++ with Eigen and OpenMP, no deal.II, no HDF5.
-add_library(ratchet_dem
+# The DEM core: plain C++ with OpenMP, no deal.II, no HDF5. One file per pipeline stage.
+set(dem_sources
   broad_search.cc
   channel_geometry.cc
   checkpoint.cc
+  contact_forces.cc
   contact_law.cc
+  dem_system.cc
   diagnostics.cc
   grain_store.cc
   initial_state.cc
-  integrator.cc
-  packed_state.cc
   interfacial_pressure.cc
+  packed_state.cc
   pair_forces.cc
   run.cc
   shaking.cc
   wall_forces.cc
 )
-target_include_directories(ratchet_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ratchet_dem PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
-target_compile_options(ratchet_dem PRIVATE $<$<CONFIG:Release>:-O3 -fno-math-errno>
-  -Wno-maybe-uninitialized) # Eigen 3.4 AVX-512 intrinsics trip GCC 12
-if(RATCHET_NATIVE)
-  target_compile_options(ratchet_dem PRIVATE -march=native)
-endif()
+function(add_dem_library name native)
+  add_library(${name} ${dem_sources})
+  target_link_libraries(${name} PUBLIC ratchet_base OpenMP::OpenMP_CXX)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3 -fno-math-errno>)
+  if(native)
+    target_compile_options(${name} PRIVATE -march=native)
+  endif()
+endfunction()
+
+# The production core: with RATCHET_NATIVE the AVX-512 kernels where the CPU has them.
+add_dem_library(ratchet_dem ${RATCHET_NATIVE})
+# The same sources without -march: the scalar kernels, built so that the oracle tests check
+# both code paths on any machine.
+add_dem_library(ratchet_dem_scalar OFF)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "neighbour_list.h"
+#include "dem/broad_search.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "channel_geometry.h"
+#include "dem/channel_geometry.h"
 
-#include "units.h"
+#include "coupling/base/units.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 // The multi-trapezium channel: vertical sidewalls given as polylines in the (x, y) plane, a flat
 // base at z = 0, closed end walls at y = 0 and y = L_t (or an axially periodic channel).
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <string>
 #include <vector>

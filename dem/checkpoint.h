@@ -3,8 +3,8 @@
 // Binary checkpoints of a shaking run: the exact grain state (forces included, since velocity
 // Verlet needs them for the next half kick) and the run state. Written atomically.
 
-#include "dem_system.h"
-#include "run.h"
+#include "dem/dem_system.h"
+#include "dem/run.h"
 
 #include <string>
 
@@ -14,8 +14,5 @@ void write_checkpoint(const std::string& path, const DemSystem& system, const Ru
 /// Restores grains, clock, ledger and run state into a system built from the same parameters.
 /// Throws std::runtime_error on a missing, truncated or foreign file.
 RunState read_checkpoint(const std::string& path, DemSystem& system);
-
-/// Write `bytes` to path via a temporary file and a rename, so readers never see half a file.
-void write_file_atomically(const std::string& path, const std::string& bytes);
 
 } // namespace ratchet::dem

@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Fine search and contact forces: grain pairs (pair_forces.cc) and grain-wall (wall_forces.cc).
+// What the contact force stages share (pair_forces.h, wall_forces.h): contact coefficients,
+// per-thread accumulators and the flags of a force evaluation.
 // Each thread owns a contiguous range of grains and accumulates contact forces in a private
 // buffer; forces on grains of another thread's range stay there until the owner adds them in a
 // fixed order (deterministic).
 
-#include "channel_geometry.h"
-#include "contact_law.h"
-#include "grain_store.h"
-#include "neighbour_list.h"
-#include "packed_state.h"
+#include "dem/broad_search.h"
+#include "dem/channel_geometry.h"
+#include "dem/contact_law.h"
+#include "dem/grain_store.h"
+#include "dem/packed_state.h"
 
 #include <cstdint>
 #include <vector>
@@ -61,22 +62,5 @@ struct ForceFlags {
   bool energy = false;   ///< accumulate dissipation and wall power
   bool pressure = false; ///< record big-on-small interface contacts
 };
-
-/// Pair forces for grains [begin, end) owned by the calling thread, into the scratch loads.
-void compute_pair_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
-                         const ContactTable& table, bool periodic, ForceFlags flags,
-                         std::uint32_t begin, std::uint32_t end, ThreadScratch& scratch);
-
-/// Sidewall and end-wall forces for grains [begin, end), into the scratch loads; one force per
-/// touched wall feature.
-void compute_wall_forces(const GrainStore& g, const NeighbourList& nl, const PackedState& packed,
-                         const ContactTable& table, const ChannelGeometry& geometry,
-                         ForceFlags flags, std::uint32_t begin, std::uint32_t end,
-                         ThreadScratch& scratch);
-
-/// Base-plane forces of the first n grains of a chunk (species from `species`, indexed like
-/// the chunk), added to its forces and torques.
-void compute_base_forces(StateChunk& chunk, std::size_t n, const Species* species,
-                         const ContactTable& table, ForceFlags flags, ThreadScratch& scratch);
 
 } // namespace ratchet::dem

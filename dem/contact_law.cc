@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "contact_law.h"
+#include "dem/contact_law.h"
 
-#include "units.h"
+#include "coupling/base/units.h"
 
 #include <stdexcept>
 #include <string>

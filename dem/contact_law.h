@@ -3,7 +3,7 @@
 // The paper's contact law (appendix A): linear spring-dashpot normal force clamped at zero,
 // dashpot-only tangential force capped by Coulomb friction, no contact history.
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <cmath>
 

@@ -2,14 +2,14 @@
 #pragma once
 // One DEM system: grains, channel, contact law and drive, advanced by velocity Verlet.
 
-#include "channel_geometry.h"
-#include "contact_forces.h"
-#include "contact_law.h"
-#include "grain_store.h"
-#include "neighbour_list.h"
-#include "packed_state.h"
-#include "parameter_registry.h"
-#include "shaking.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/broad_search.h"
+#include "dem/channel_geometry.h"
+#include "dem/contact_forces.h"
+#include "dem/contact_law.h"
+#include "dem/grain_store.h"
+#include "dem/packed_state.h"
+#include "dem/shaking.h"
 
 #include <array>
 #include <cstdint>
@@ -69,7 +69,7 @@ public:
   double gravity = 1.0;    ///< along -z in units of g (tests may switch it off)
   Drive drive;             ///< channel motion; off while settling
   EnergyLedger ledger;
-  std::array<std::uint64_t, 2> lost{0, 0}; ///< grains that left the channel, per species
+  std::array<std::uint64_t, 2> lost{{0, 0}}; ///< grains that left the channel, per species
 
   /// Call after changing grains: rebuild lists and evaluate forces at the current state.
   void prepare();
@@ -120,7 +120,7 @@ private:
   PackedState packed_;
   BroadSearch search_;
   std::vector<ThreadScratch> scratch_;
-  std::array<double, 2> axial_force_{0, 0};
+  std::array<double, 2> axial_force_{{0, 0}};
   std::uint64_t wall_push_steps_ = 0;
   double collision_time_ = 0, dt_ = 0, skin_ = 0;
   int threads_ = 1;

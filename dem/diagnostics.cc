@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "diagnostics.h"
+#include "dem/diagnostics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // The paper's segregation measures and the energy and health bookkeeping. Each is computed only
 // when the case asks for it, at sample times, off the step loop.
 
-#include "dem_system.h"
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/dem_system.h"
 
 #include <string>
 #include <vector>

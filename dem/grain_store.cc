@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "grain_store.h"
+#include "dem/grain_store.h"
 
-#include "units.h"
+#include "coupling/base/units.h"
 
 namespace ratchet::dem {
 

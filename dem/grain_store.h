@@ -2,7 +2,7 @@
 #pragma once
 // Grain state as structure-of-arrays, so the hot loops stream contiguous memory.
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "initial_state.h"
+#include "dem/initial_state.h"
 
-#include "random.h"
+#include "dem/random.h"
 
 #include <algorithm>
 #include <cmath>

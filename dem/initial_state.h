@@ -3,8 +3,8 @@
 // Initial state: random overlap-free insertion of a mixed bed and settling under gravity, or a
 // state read from a file (CSV here; the project's HDF5 snapshots are read by the I/O layer).
 
-#include "dem_system.h"
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/dem_system.h"
 
 #include <functional>
 #include <string>

@@ -2,8 +2,8 @@
 #pragma once
 // Interfacial pressure between the big (top) and small (bottom) layers, appendix B of the paper.
 
-#include "contact_forces.h"
-#include "dem_system.h"
+#include "dem/contact_forces.h"
+#include "dem/dem_system.h"
 
 #include <vector>
 
@@ -23,8 +23,5 @@ struct PressureProfile {
 PressureProfile measure_interfacial_pressure(const DemSystem& system,
                                              const std::vector<InterfaceContact>& contacts,
                                              int bins_per_section);
-
-/// Least-squares slope of y against x.
-double fitted_slope(const std::vector<double>& x, const std::vector<double>& y);
 
 } // namespace ratchet::dem

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "packed_state.h"
+#include "dem/packed_state.h"
 
-#include "simd_transpose.h"
+#include "dem/simd_transpose.h"
 
 namespace ratchet::dem {
 

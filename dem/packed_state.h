@@ -8,7 +8,7 @@
 // dominated its cost), and one copy of the state instead of two keeps a thread's working set
 // near its L2 cache.
 
-#include "grain_store.h"
+#include "dem/grain_store.h"
 
 #include <cstddef>
 #include <vector>

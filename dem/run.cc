@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "run.h"
+#include "dem/run.h"
 
 #include <algorithm>
 #include <chrono>

@@ -4,10 +4,10 @@
 // checkpoints and progress to an observer (the I/O layer), all at fixed step counts so that a
 // resumed run repeats the uninterrupted one.
 
-#include "dem_system.h"
-#include "diagnostics.h"
-#include "interfacial_pressure.h"
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/dem_system.h"
+#include "dem/diagnostics.h"
+#include "dem/interfacial_pressure.h"
 
 #include <cstdint>
 #include <string>

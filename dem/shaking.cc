@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "shaking.h"
+#include "dem/shaking.h"
 
-#include "units.h"
+#include "coupling/base/units.h"
 
 namespace ratchet::dem {
 

@@ -3,7 +3,7 @@
 // Lateral shaking x(t) = A sin(omega t) of the channel. The simulation runs in the channel frame,
 // where the drive is the exact inertial body force m A omega^2 sin(omega t) along x.
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <cmath>
 

@@ -9,6 +9,12 @@
 #include <cstdint>
 #include <immintrin.h>
 
+// GCC 12 warns inside its own AVX-512 intrinsics (the _mm512_undefined_pd they start from);
+// the warning says nothing about this code, so it is silenced in the kernels that include this.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 namespace ratchet::dem {
 
 /// out[k] lane l = in[l] lane k, in three rounds of shuffles (24 in all).

@@ -3,7 +3,7 @@
 // A grain near a joint of two segments or a convex corner sees the same closest point from
 // both segments; it gets one force, from the face if it touches one, else from the vertex.
 // The base plane needs no candidate list: one vector loop over the grains tests z < r.
-#include "contact_forces.h"
+#include "dem/wall_forces.h"
 
 #include <algorithm>
 #include <cmath>

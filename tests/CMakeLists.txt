@@ -19,7 +19,8 @@ gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60
 
 add_executable(coupling_tests coupling/test_bad_input.cc coupling/test_hdf5_output.cc
                               coupling/test_length_unit.cc coupling/test_continuum_job.cc)
-target_link_libraries(coupling_tests PRIVATE ratchet_jobs GTest::gtest_main)
+ratchet_use_dealii(coupling_tests)
+target_link_libraries(coupling_tests ratchet_jobs GTest::gtest_main)
 gtest_discover_tests(coupling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS coupling)
 
 # Every shipped case must parse and pass the cross-parameter checks.
@@ -47,8 +48,10 @@ target_link_libraries(dem_benchmark PRIVATE ratchet_dem)
 add_executable(continuum_tests continuum/test_steady_states.cc continuum/test_transients.cc
                                continuum/test_closures_and_channel.cc continuum/test_stress.cc
                                continuum/test_layer_diagnostics.cc continuum/test_manufactured.cc)
-target_link_libraries(continuum_tests PRIVATE ratchet_continuum GTest::gtest_main)
+ratchet_use_dealii(continuum_tests)
+target_link_libraries(continuum_tests ratchet_continuum GTest::gtest_main)
 gtest_discover_tests(continuum_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS continuum)
 add_executable(continuum_benchmark benchmarks/continuum_benchmark.cc)
-target_link_libraries(continuum_benchmark PRIVATE ratchet_io)
+ratchet_use_dealii(continuum_benchmark)
+target_link_libraries(continuum_benchmark ratchet_io)
 target_compile_definitions(continuum_benchmark PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The ratchet executable: parses the command line and hands over to a job.
-#include "continuum_job.h"
-#include "dem_job.h"
-#include "parameter_file.h"
-#include "version.h"
+#include "coupling/continuum_job.h"
+#include "coupling/dem_job.h"
+#include "coupling/io/parameter_file.h"
+#include "coupling/version.h"
 
 #include <cstdio>
 #include <cstring>

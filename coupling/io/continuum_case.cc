@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "continuum_case.h"
+#include "coupling/io/continuum_case.h"
 
-#include "dem_case.h"
-#include "parameter_file.h"
-#include "units.h"
+#include "coupling/base/units.h"
+#include "coupling/io/dem_case.h"
+#include "coupling/io/parameter_file.h"
 
 #include <algorithm>
 #include <cmath>

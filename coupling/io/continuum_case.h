@@ -3,13 +3,13 @@
 // All parameters of a continuum run. Grains, channel and shaking are the DEM case's own
 // sections, so one description of the experiment serves both models.
 
-#include "channel_geometry.h"
-#include "closures.h"
-#include "grain_store.h"
-#include "parameter_registry.h"
-#include "shaking.h"
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/closures.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/channel_geometry.h"
+#include "dem/grain_store.h"
+#include "dem/shaking.h"
 
 #include <string>
 #include <vector>

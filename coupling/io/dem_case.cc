@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "dem_case.h"
+#include "coupling/io/dem_case.h"
 
-#include "parameter_file.h"
-#include "units.h"
+#include "coupling/base/units.h"
+#include "coupling/io/parameter_file.h"
 
 #include <cmath>
 #include <fstream>

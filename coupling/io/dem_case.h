@@ -3,15 +3,15 @@
 // All parameters of a DEM run, declared by the modules that use them, plus the checks that
 // span several modules (grains that cannot fit, walls below the bed).
 
-#include "channel_geometry.h"
-#include "contact_law.h"
-#include "dem_system.h"
-#include "diagnostics.h"
-#include "grain_store.h"
-#include "initial_state.h"
-#include "parameter_registry.h"
-#include "run.h"
-#include "shaking.h"
+#include "coupling/base/parameter_registry.h"
+#include "dem/channel_geometry.h"
+#include "dem/contact_law.h"
+#include "dem/dem_system.h"
+#include "dem/diagnostics.h"
+#include "dem/grain_store.h"
+#include "dem/initial_state.h"
+#include "dem/run.h"
+#include "dem/shaking.h"
 
 #include <string>
 

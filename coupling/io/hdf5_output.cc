@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "hdf5_output.h"
+#include "coupling/io/hdf5_output.h"
 
-#include "checkpoint.h"
+#include "coupling/base/atomic_file.h"
+#include "dem/checkpoint.h"
 
 #include <algorithm>
 #include <cmath>
@@ -187,7 +188,7 @@ void write_time_series_csv(const std::string& path, const dem::TimeSeries& s) {
     for (std::size_t c = 0; c < r.size(); ++c) out << (c ? "," : "") << r[c];
     out << "\n";
   }
-  dem::write_file_atomically(path, out.str());
+  write_file_atomically(path, out.str());
 }
 
 void XdmfIndex::write(const std::string& path) const {
@@ -218,7 +219,7 @@ void XdmfIndex::write(const std::string& path) const {
       << item("species", n1, "Int") << "</Attribute>\n </Grid>\n";
   }
   x << "</Grid>\n</Domain>\n</Xdmf>\n";
-  dem::write_file_atomically(path, x.str());
+  write_file_atomically(path, x.str());
 }
 
 } // namespace ratchet::io

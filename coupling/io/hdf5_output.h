@@ -3,8 +3,8 @@
 // HDF5 particle snapshots (with an XDMF index for ParaView) and time series. Every file is
 // written under a temporary name and renamed, so a killed run never leaves half a file.
 
-#include "dem_system.h"
-#include "run.h"
+#include "dem/dem_system.h"
+#include "dem/run.h"
 
 #include <string>
 #include <vector>

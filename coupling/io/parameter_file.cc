@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "parameter_file.h"
+#include "coupling/io/parameter_file.h"
 
 #include <cerrno>
 #include <cmath>
@@ -9,13 +9,6 @@
 #include <sstream>
 
 namespace ratchet::io {
-
-std::string format_number(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
-}
 
 namespace {
 

@@ -4,7 +4,8 @@
 // command-line overrides, prints the documented parameter file. Every value is checked by our
 // own converters so that an error names the parameter, the value and the allowed range.
 
-#include "parameter_registry.h"
+#include "coupling/base/parameter_error.h"
+#include "coupling/base/parameter_registry.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <stdexcept>
@@ -13,14 +14,8 @@
 
 namespace ratchet::io {
 
-/// A user error in the input: one line, naming parameter, value and allowed range.
-class ParameterError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
-
-/// A number as written in parameter files and their error messages (12 significant digits).
-std::string format_number(double v);
+using ratchet::format_number;
+using ratchet::ParameterError;
 
 class ParameterFile : public ParameterRegistry {
 public:

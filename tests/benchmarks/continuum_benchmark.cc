@@ -6,10 +6,11 @@
 // and fits the cost exponent in the number of cells at fixed tolerance.
 //
 // Usage: continuum_benchmark [CASE.prm] [out.csv]
-#include "continuum_case.h"
-#include "parameter_file.h"
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "coupling/base/least_squares.h"
+#include "coupling/io/continuum_case.h"
+#include "coupling/io/parameter_file.h"
 
 #include <chrono>
 #include <cmath>
@@ -136,15 +137,13 @@ int main(int argc, char** argv) {
   // log steps: the work per step is linear, so steps are what can make it superlinear) on
   // log n, over all meshes and over the meshes up to 400 cells.
   auto slope = [&](double rtol, unsigned int max_cells, bool steps) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
+    std::vector<double> x, y;
     for (const auto& r : results)
       if (r.rtol == rtol && r.cells <= max_cells) {
-        const double x = std::log(r.cells);
-        const double y = std::log(steps ? static_cast<double>(r.steps) : r.seconds);
-        sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+        x.push_back(std::log(r.cells));
+        y.push_back(std::log(steps ? static_cast<double>(r.steps) : r.seconds));
       }
-    return n > 1 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
+    return x.size() > 1 ? fitted_slope(x, y) : NAN;
   };
   std::printf("cost exponents in the number of cells (wall time; steps), all | up to 400 cells:\n");
   for (double rtol : tolerances)

@@ -11,11 +11,11 @@
 //
 // The settled 60-degree bed is cached as CSV in the working directory (bench_settled_60.csv).
 // RATCHET_BENCH_SKIN=<d_s> overrides the Verlet skin of the 60-degree scene (skin studies).
-#include "../dem/test_support.h"
-#include "channel_geometry.h"
-#include "diagnostics.h"
-#include "initial_state.h"
-#include "run.h"
+#include "dem/channel_geometry.h"
+#include "dem/diagnostics.h"
+#include "dem/initial_state.h"
+#include "dem/run.h"
+#include "tests/dem/test_support.h"
 
 #include <algorithm>
 #include <chrono>

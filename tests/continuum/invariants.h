@@ -2,8 +2,8 @@
 #pragma once
 // Test support: the invariants every continuum test checks (continuum::invariant_violations:
 // volumes, min h, energy; docs/continuum.md) and an L1 distance to an exact profile.
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
 
 #include <cmath>
 #include <functional>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Closure tables in N and taper angle (the contract with the coupling part) and the
 // width-resolved channel.
-#include "closures.h"
-#include "invariants.h"
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/closures.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "tests/continuum/invariants.h"
 
 #include <cmath>
 #include <fstream>

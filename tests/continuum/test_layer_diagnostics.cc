@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The paper's diagnostics from the layers, on profiles where they are known exactly.
-#include "layer_diagnostics.h"
+#include "continuum/layer_diagnostics.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

@@ -2,8 +2,8 @@
 // A manufactured solution of the full two-layer system: every term on (wall push on both
 // layers, different mobilities, remixing on both, r and K away from 1), with the source that
 // makes a chosen smooth, positive, time-dependent pair h_b, h_s exact.
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

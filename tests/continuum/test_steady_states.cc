@@ -3,9 +3,9 @@
 // (../shared/reference/continuum-model.md, section 3.4): the discrete lake at rest stays put,
 // and the time-dependent solver converges to the single-layer wedge and to the two-layer
 // three-zone state at the observed order.
-#include "invariants.h"
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "tests/continuum/invariants.h"
 
 #include <cmath>
 #include <functional>

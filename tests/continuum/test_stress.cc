@@ -2,8 +2,8 @@
 // The fast subset of the stress grid (the full grid: tests/stress/continuum_stress.py and
 // docs/continuum.md): hard cases must finish with the invariants intact or stop with a clear
 // message; never NaN, never a negative thickness, never silent garbage.
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Time-dependent solutions against closed forms: the Barenblatt profile carried by a drift,
 // and the decay of small cosine modes at the eigenvalues of the linearised system.
-#include "invariants.h"
-#include "time_integration.h"
-#include "two_layer_model.h"
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "tests/continuum/invariants.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Every kind of bad input gets one clear error line naming parameter, value and allowed range,
 // exit code 2, and leaves no output folder behind.
-#include "dem_job.h"
+#include "coupling/dem_job.h"
 
 #include <filesystem>
 #include <fstream>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // `ratchet continuum`: bad input gets one clear error line and exit code 2 with no output
 // folder; a run writes every output it promises; a sweep names the best frequency.
-#include "continuum_case.h"
-#include "continuum_job.h"
-#include "parameter_file.h"
+#include "coupling/continuum_job.h"
+#include "coupling/io/continuum_case.h"
+#include "coupling/io/parameter_file.h"
 
 #include <filesystem>
 #include <fstream>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // HDF5 snapshots round-trip exactly, so a run can continue from another run's snapshot, and the
 // written files are complete (no temporary left behind).
-#include "hdf5_output.h"
+#include "coupling/io/hdf5_output.h"
 
 #include <filesystem>
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Lengths written in mm become the same nondimensional channel as lengths written in d_s.
-#include "channel_geometry.h"
-#include "dem_case.h"
-#include "parameter_file.h"
+#include "coupling/io/dem_case.h"
+#include "coupling/io/parameter_file.h"
+#include "dem/channel_geometry.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Reproducibility: a seed fixes the bed, repeated runs agree bit for bit, and a run resumed
 // from a checkpoint repeats the uninterrupted run bit for bit (same thread count).
-#include "checkpoint.h"
-#include "initial_state.h"
-#include "run.h"
-#include "test_support.h"
+#include "coupling/base/atomic_file.h"
+#include "dem/checkpoint.h"
+#include "dem/initial_state.h"
+#include "dem/run.h"
+#include "tests/dem/test_support.h"
 
 #include <cstdio>
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Channel geometry against its formulas, single contacts at corners and joints, and a shaken
 // run that keeps every grain in.
-#include "initial_state.h"
-#include "test_support.h"
-#include "units.h"
+#include "coupling/base/units.h"
+#include "dem/initial_state.h"
+#include "tests/dem/test_support.h"
 
 #include <cmath>
 #include <cstdio>

@@ -3,9 +3,10 @@
 // small grains. At rest the big layer is held up by the small grains alone (no big grain
 // touches the base, and dashpot-only wall friction vanishes at rest), so the vertical forces of
 // big grains on small ones sum to the weight of the big grains: sum_b P_c A_b = W_b.
-#include "initial_state.h"
-#include "interfacial_pressure.h"
-#include "test_support.h"
+#include "coupling/base/least_squares.h"
+#include "dem/initial_state.h"
+#include "dem/interfacial_pressure.h"
+#include "tests/dem/test_support.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Binary normal impacts against the closed form of the clamped linear spring-dashpot law
 // (Schwager & Poeschel 2007): effective restitution, contact duration and peak overlap.
-#include "test_support.h"
+#include "tests/dem/test_support.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

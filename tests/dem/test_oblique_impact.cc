@@ -14,7 +14,7 @@
 //    end of contact, so at some t* the cap binds; from then on the sphere slides with
 //    dv_c/dt = -7/2 mu F_n / m, i.e. v_c' = v_c(t*) - 7/2 mu (delta'(t*) - delta'(t_c)).
 //    The test checks on a fine grid that sliding indeed persists after t*.
-#include "test_support.h"
+#include "tests/dem/test_support.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // A resting bed: the base carries the weight, and without driving the mechanical energy only
 // falls, with the dissipation booked by the ledger closing the balance.
-#include "diagnostics.h"
-#include "initial_state.h"
-#include "run.h"
-#include "test_support.h"
+#include "dem/diagnostics.h"
+#include "dem/initial_state.h"
+#include "dem/run.h"
+#include "tests/dem/test_support.h"
 
 #include <cmath>
 #include <gtest/gtest.h>

@@ -3,8 +3,8 @@
 // Scenes for the DEM tests and benchmarks: the parameter set of a system, its channel and the
 // system itself, built in one call.
 
-#include "channel_geometry.h"
-#include "dem_system.h"
+#include "dem/channel_geometry.h"
+#include "dem/dem_system.h"
 
 #include <memory>
 

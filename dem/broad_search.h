@@ -3,8 +3,8 @@
 // Verlet lists with a skin: grain pairs (half list) and, per grain, the walls it may touch.
 // Rebuilt only after some grain has moved half the skin since the last build.
 
-#include "channel_geometry.h"
-#include "grain_store.h"
+#include "dem/channel_geometry.h"
+#include "dem/grain_store.h"
 
 #include <array>
 #include <cstdint>
@@ -49,7 +49,7 @@ private:
   double skin_;
   int threads_;
   double cell_ = 0, periodic_shift_ = 0;
-  std::array<int, 3> grid_{1, 1, 1};
+  std::array<int, 3> grid_{{1, 1, 1}};
   std::vector<std::uint32_t> cell_of_, cell_start_, order_, count_;
   std::vector<std::vector<std::uint32_t>> tj_;
   std::vector<std::vector<double>> tshift_;

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Velocity-Verlet time integration and the force pipeline of one step. Inside advance() the
 // state lives in the PackedState (see packed_state.h); the GrainStore is updated at the end.
-#include "dem_system.h"
+#include "dem/dem_system.h"
+
+#include "dem/pair_forces.h"
+#include "dem/wall_forces.h"
 
 #include <algorithm>
 #include <chrono>

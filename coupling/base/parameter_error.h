@@ -1,0 +1,19 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The error type of invalid input, shared by both models and every job: one line naming the
+// parameter, the value and the allowed range. Jobs turn it into exit code 2.
+
+#include <stdexcept>
+#include <string>
+
+namespace ratchet {
+
+class ParameterError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A number as written in parameter files and their error messages (12 significant digits).
+std::string format_number(double v);
+
+} // namespace ratchet
