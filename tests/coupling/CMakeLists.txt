@@ -1,0 +1,22 @@
+# SPDX-License-Identifier: MIT
+# Tests of the bridge: parameter files, I/O, jobs and the executable's contract.
+ratchet_add_tests(coupling_unit_tests LABEL unit DEALII LIBS ratchet_jobs
+  SOURCES test_bad_input.cc test_hdf5_output.cc test_length_unit.cc test_continuum_job.cc)
+
+# The executable's contract: each command line gives exactly its documented exit code.
+function(cli_test name code)
+  add_test(NAME cli/${name}
+           COMMAND sh -c "\"$0\" \"$@\" >/dev/null 2>&1; rc=$?; [ $rc -eq ${code} ] || \
+                          { echo \"exit code $rc, expected ${code}\"; exit 1; }"
+                   $<TARGET_FILE:ratchet> ${ARGN})
+  set_tests_properties(cli/${name} PROPERTIES LABELS "cli;unit")
+endfunction()
+cli_test(help 0 --help)
+cli_test(version 0 --version)
+cli_test(no_command 2)
+cli_test(unknown_command 2 frobnicate)
+cli_test(unknown_option 2 dem --no-such-option)
+cli_test(missing_value 2 dem --set)
+cli_test(bad_parameter 2 dem --set "shaking/frequency=-1" --validate)
+cli_test(unknown_parameter 2 continuum --set "shaking/no such=1" --validate)
+cli_test(valid_default 0 dem --validate)
