@@ -82,8 +82,10 @@ IntegrationReport integrate(TwoLayerModel& model, Vector& h, const TimeParameter
       /*mass_is_time_independent*/ true, 3, p.absolute_tolerance, p.relative_tolerance);
   ARKode ode(data);
   IntegrationReport report;
-  const double volume0[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
-  const double scale = std::max(1e-300, (volume0[0] + volume0[1]) / model.length());
+  double volume0[2];
+  for (Layer l : {big_layer, small_layer}) volume0[l] = model.volume(h, l);
+  const double scale =
+      std::max(1e-300, (volume0[big_layer] + volume0[small_layer]) / model.length());
   // Positivity, in two parts. (1) A Newton iterate with a thickness below -max(atol, e), e the
   // log floor (beyond what the error test allows at h = 0, and more than a millionth of a
   // grain), is a recoverable failure: ARKode cuts the step and retries. (-atol alone rejected

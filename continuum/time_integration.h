@@ -33,7 +33,7 @@ struct IntegrationReport {
   long newton_failures = 0; ///< steps cut because Newton did not converge (or went negative)
   long jacobian_setups = 0; ///< LU factorisations of I - gamma J
   bool steady = false;
-  double max_volume_error[2] = {0, 0}; ///< relative, over all outputs
+  double max_volume_error[2] = {0, 0}; ///< per Layer, relative, over all outputs
   double min_thickness = 0;            ///< over all outputs
   double max_energy_rise = 0;          ///< largest E(t_k) - E(t_{k-1}) > 0 between outputs
   double residual = 0;                 ///< |dh/dt|_inf L / H0 at the last output

@@ -23,7 +23,8 @@ namespace ratchet::continuum {
 
 using Vector = dealii::Vector<double>;
 
-enum Layer { big_layer = 0, small_layer = 1 };
+/// Layers in the order of the DEM species (dem::Species: small = 0, big = 1).
+enum Layer { small_layer = 0, big_layer = 1 };
 
 /// The channel as the model sees it: its length and width W(y). The homogenised variant has a
 /// constant W (the section-averaged width); the width-resolved one the sawtooth of the real
@@ -54,8 +55,11 @@ public:
       : TwoLayerModel(ChannelProfile::uniform(length), cells, closures) {}
 
   unsigned int nodes() const { return static_cast<unsigned int>(y_.size()); }
-  /// State vector layout: h_b at the nodes, then h_s.
-  unsigned int index(Layer l, unsigned int node) const { return l * nodes() + node; }
+  /// State vector layout: h_b at the nodes, then h_s (the top layer's block first; the block
+  /// order sets the sparse LU's pivots, and so the round-off of every step).
+  unsigned int index(Layer l, unsigned int node) const {
+    return (l == big_layer ? 0 : nodes()) + node;
+  }
   Vector make_state(double big_thickness, double small_thickness) const;
   const std::vector<double>& node_positions() const { return y_; }
   /// M_i = int W phi_i: node i's share of the base area.

@@ -180,8 +180,8 @@ FrequencyResult run_frequency(const io::ContinuumCase& c, double rpm, const fs::
       .set("frozen_small", frozen(r, small_layer));
   for (std::size_t k = 0; k < psi.size(); ++k)
     shift.set(io::format_number(psi[k]), r.final.scaled_shift[k]);
-  inv.set("max_volume_error_big", r.report.max_volume_error[0])
-      .set("max_volume_error_small", r.report.max_volume_error[1])
+  inv.set("max_volume_error_big", r.report.max_volume_error[big_layer])
+      .set("max_volume_error_small", r.report.max_volume_error[small_layer])
       .set("min_thickness", r.report.min_thickness)
       .set("max_energy_rise", r.report.max_energy_rise)
       .set("final_energy", model.energy(h))

@@ -85,7 +85,8 @@ continuum::Vector ContinuumCase::initial_state(const continuum::TwoLayerModel& m
     h[m.index(continuum::big_layer, i)] = h[m.index(continuum::small_layer, i)] = shape;
   }
   // Scale each layer to its volume (exact in the model's own quadrature).
-  const double volume[2] = {big_volume(), small_volume()};
+  double volume[2];
+  volume[continuum::big_layer] = big_volume(), volume[continuum::small_layer] = small_volume();
   for (continuum::Layer l : {continuum::big_layer, continuum::small_layer}) {
     const double v = m.volume(h, l);
     for (unsigned int i = 0; i < m.nodes(); ++i) h[m.index(l, i)] *= volume[l] / v;

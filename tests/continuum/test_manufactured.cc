@@ -36,7 +36,9 @@ struct Manufactured {
     c.mobility_big = 1.0, c.mobility_small = 0.4;
     c.diffusion_big = 0.02, c.diffusion_small = 0.01;
     c.pressure_factor = 0.6, c.density_ratio = 1.0, c.earth_pressure = 0.8;
-    const double values[2][2] = {{0.5, 0.9}, {1.2, 0.7}};
+    double values[2][2];
+    values[big_layer][0] = 0.5, values[big_layer][1] = 0.9;
+    values[small_layer][0] = 1.2, values[small_layer][1] = 0.7;
     amplitude[big_layer] = 0.1, amplitude[small_layer] = -0.12;
     const double Kg = c.earth_pressure, r = c.pressure_ratio();
     const double eb = c.diffusion_big / c.mobility_big, es = c.diffusion_small / c.mobility_small;
@@ -115,7 +117,8 @@ TEST(ContinuumManufactured, FullTwoLayerSystemConvergesAtFirstOrder) {
     for (Layer l : {big_layer, small_layer})
       for (unsigned int i = 0; i < model.nodes(); ++i)
         h[model.index(l, i)] = exact.at(l, model.node_positions()[i], 0.0).h;
-    const double volume[2] = {model.volume(h, big_layer), model.volume(h, small_layer)};
+    double volume[2];
+    for (Layer l : {big_layer, small_layer}) volume[l] = model.volume(h, l);
     TimeParameters time;
     time.end_time = t_end, time.output_interval = 0.5;
     time.relative_tolerance = 1e-10, time.absolute_tolerance = 1e-13;
@@ -129,7 +132,7 @@ TEST(ContinuumManufactured, FullTwoLayerSystemConvergesAtFirstOrder) {
       for (unsigned int i = 0; i < model.nodes(); ++i)
         e += model.node_areas()[i] *
              std::abs(h[model.index(l, i)] - exact.at(l, model.node_positions()[i], t_end).h);
-    errors.push_back(e / (volume[0] + volume[1]));
+    errors.push_back(e / (volume[big_layer] + volume[small_layer]));
     std::printf("cells %u: relative L1 error %.3e (%ld steps)\n", cells, errors.back(),
                 report.steps);
   }
