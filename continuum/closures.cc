@@ -161,11 +161,10 @@ void ClosureParameters::declare(ParameterRegistry& r) {
   r.add("diffusion small", v.diffusion_small, "d_s sqrt(g d_s)", 0, 1e6,
         "D_s: remixing diffusivity of the bottom layer.");
   r.add("pressure factor", v.pressure_factor, "-", 0, 10,
-        "kappa_P: interfacial pressure P = kappa_P rho_b g h_b (1 = lithostatic). Together with "
-        "the density ratio it must give r = kappa_P rho_b/rho_s <= 1 (r > 1 is ill-posed).");
+        "kappa_P: interfacial pressure P = kappa_P rho_b g h_b (1 = lithostatic). With "
+        "grains/density ratio it must give r = kappa_P rho_b/rho_s <= 1 (r > 1 is ill-posed).");
   r.add("earth pressure", v.earth_pressure, "-", 1e-6, 100,
         "K: ratio of axial to vertical normal stress in the layers.");
-  r.add("density ratio", v.density_ratio, "-", 0.01, 100, "rho_b / rho_s of the two layers.");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
   r.add("threshold small", threshold_small_rpm, "rpm", 0, 1000,
@@ -186,7 +185,7 @@ ClosureValues ClosureParameters::at_frequency(double rpm) const {
   ClosureValues v = table_.empty() ? values : table_.front().at(rpm, taper_angle_deg, values);
   if (v.pressure_ratio() > 1.0) {
     std::ostringstream m;
-    m << "closures/pressure factor x closures/density ratio = " << v.pressure_ratio() << " at "
+    m << "closures/pressure factor x grains/density ratio = " << v.pressure_ratio() << " at "
       << rpm << " rpm (r = kappa_P rho_b/rho_s): allowed range [0, 1]; the two-layer model is "
       << "ill-posed for r > 1";
     throw std::invalid_argument(m.str());

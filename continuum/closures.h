@@ -17,7 +17,7 @@ struct ClosureValues {
   double diffusion_big = 0, diffusion_small = 0; ///< D_b, D_s: remixing [d_s sqrt(g d_s)]
   double pressure_factor = 1;                    ///< kappa_P: P = kappa_P rho_b g h_b [-]
   double earth_pressure = 1;                     ///< K [-]
-  double density_ratio = 1;                      ///< rho_b / rho_s of the layers [-]
+  double density_ratio = 1; ///< rho_b / rho_s of the layers [-]: the mixture's, set by the case
   /// r = kappa_P rho_b / rho_s: the weight of the top layer felt by the bottom one.
   double pressure_ratio() const { return pressure_factor * density_ratio; }
 };

@@ -1,20 +1,37 @@
 # SPDX-License-Identifier: MIT
-# Coupling layer: parameter files, I/O, the jobs behind each subcommand, and the executable.
+# The bridge: the experiment both models share and the DEM-to-continuum mapping, runs as
+# library calls (dem_run, continuum_run), the I/O formats (io/), the jobs behind each
+# subcommand (jobs/) and the executable (app/).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/coupling/version.h @ONLY)
+find_package(nlohmann_json 3.10 REQUIRED)
 
-add_library(ratchet_io
-  io/continuum_case.cc
-  io/dem_case.cc
-  io/hdf5_output.cc
-  io/parameter_file.cc
-)
+add_library(ratchet_io io/hdf5_output.cc io/json.cc io/parameter_file.cc)
 ratchet_use_dealii(ratchet_io)
 target_include_directories(ratchet_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(ratchet_io ratchet_dem ratchet_continuum ${HDF5_C_LIBRARIES} MPI::MPI_C)
+target_link_libraries(ratchet_io ratchet_dem ratchet_base nlohmann_json::nlohmann_json
+                      ${HDF5_C_LIBRARIES} MPI::MPI_C)
 
-add_library(ratchet_jobs continuum_job.cc dem_job.cc run_summary.cc)
+add_library(ratchet_coupling
+  channel_mapping.cc
+  continuum_case.cc
+  continuum_run.cc
+  dem_case.cc
+  dem_run.cc
+  experiment.cc
+)
+ratchet_use_dealii(ratchet_coupling)
+target_link_libraries(ratchet_coupling ratchet_io ratchet_dem ratchet_continuum)
+
+add_library(ratchet_jobs
+  jobs/continuum_job.cc
+  jobs/continuum_report.cc
+  jobs/dem_job.cc
+  jobs/dem_report.cc
+  jobs/job.cc
+  jobs/output_folder.cc
+)
 ratchet_use_dealii(ratchet_jobs)
-target_link_libraries(ratchet_jobs ratchet_io)
+target_link_libraries(ratchet_jobs ratchet_coupling)
 
 add_executable(ratchet app/ratchet.cc)
 ratchet_use_dealii(ratchet)

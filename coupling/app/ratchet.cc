@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The ratchet executable: parses the command line and hands over to a job.
-#include "coupling/continuum_job.h"
-#include "coupling/dem_job.h"
-#include "coupling/io/parameter_file.h"
+#include "coupling/jobs/continuum_job.h"
+#include "coupling/jobs/dem_job.h"
 #include "coupling/version.h"
 
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +21,7 @@ const char* kUsage =
     "                         2 sections, 682 grains, 3 cycles at 105 rpm)\n"
     "  continuum [CASE.prm]   run the two-layer continuum model to steady state, at\n"
     "                         shaking/frequency or over the sweep/frequencies list (without\n"
-    "                         CASE.prm: the paper's 60-degree channel, illustrative closures)\n"
+    "                         CASE.prm: the default experiment of 'dem', illustrative closures)\n"
     "  parameters [dem|continuum] [CASE.prm]\n"
     "                         print the documented parameter file of 'dem' (default) or\n"
     "                         'continuum': defaults, or the case with its --set overrides\n"
@@ -41,7 +41,8 @@ const char* kUsage =
     "  --version                 the version\n"
     "\n"
     "Exit codes: 0 success, 1 runtime or numerical failure, 2 usage or parameter error,\n"
-    "3 continuum run finished with a broken invariant (see its summary.json).\n";
+    "3 run finished with a broken invariant (see its summary.json; status vocabulary in\n"
+    "docs/summary-json.md).\n";
 
 int usage_error(const std::string& msg) {
   std::fprintf(stderr, "ratchet: %s\n(see ratchet --help)\n", msg.c_str());
@@ -100,18 +101,19 @@ int main(int argc, char** argv) {
       else
         throw std::invalid_argument("more than one case file ('" + o.case_file + "', '" + a + "')");
     }
+    if (command != "parameters") model = command;
+    std::unique_ptr<ratchet::Job> job;
+    if (model == "dem")
+      job = std::make_unique<ratchet::DemJob>();
+    else
+      job = std::make_unique<ratchet::ContinuumJob>();
     if (command == "parameters") {
-      const std::string text =
-          model == "dem" ? ratchet::dem_parameters(o) : ratchet::continuum_parameters(o);
-      std::fputs(text.c_str(), stdout);
+      std::fputs(ratchet::job_parameters(*job, o).c_str(), stdout);
       return 0;
     }
-    if (command == "continuum") {
-      if (o.resume) return usage_error("--resume is for 'dem' runs only");
-      return ratchet::run_continuum_job(o);
-    }
-    return ratchet::run_dem_job(o);
-  } catch (const ratchet::io::ParameterError& e) {
+    if (o.resume && !job->resumable()) return usage_error("--resume is for 'dem' runs only");
+    return ratchet::run_job(*job, o);
+  } catch (const ratchet::ParameterError& e) {
     std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {

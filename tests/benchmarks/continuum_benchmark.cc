@@ -9,7 +9,7 @@
 #include "continuum/time_integration.h"
 #include "continuum/two_layer_model.h"
 #include "coupling/base/least_squares.h"
-#include "coupling/io/continuum_case.h"
+#include "coupling/continuum_case.h"
 #include "coupling/io/parameter_file.h"
 
 #include <chrono>
@@ -35,13 +35,14 @@ struct Result {
   std::vector<double> y;
 };
 
-Result solve(const io::ContinuumCase& c, unsigned int cells, double rtol) {
+Result solve(const ContinuumCase& c, unsigned int cells, double rtol) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto profile = c.profile();
-  continuum::TwoLayerModel model(profile, cells, c.closures.at_frequency(c.shaking.frequency_rpm));
+  continuum::TwoLayerModel model(profile, cells, c.closures.at_frequency(c.experiment.shaking.frequency_rpm));
   const double area = profile.area();
   Result r;
-  r.h = model.make_state(c.big_volume() / area, c.small_volume() / area);
+  r.h = model.make_state(c.experiment.solid_volume(dem::big) / area,
+                         c.experiment.solid_volume(dem::small) / area);
   continuum::TimeParameters time = c.time;
   time.relative_tolerance = rtol, time.absolute_tolerance = 1e-3 * rtol;
   time.steady_tolerance = 10 * rtol; // stop when the state changes by less than the error
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
       argc > 1 ? argv[1] : RATCHET_SOURCE_DIR "/cases/continuum/alpha60.prm";
   const std::string csv_path = argc > 2 ? argv[2] : "continuum_benchmark.csv";
   io::ParameterFile file;
-  io::ContinuumCase c;
+  ContinuumCase c;
   c.declare(file);
   file.parse_file(case_file);
   c.prepare(std::filesystem::path(case_file).parent_path().string());
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
     if (r)
       std::printf("%s: %u cells (%u per section), rtol %.0e: sigma_s error %.2e, h error %.2e, "
                   "%.4f s\n",
-                  what, r->cells, r->cells / c.channel.sections, r->rtol, r->sigma_error,
+                  what, r->cells, r->cells / c.experiment.channel.sections, r->rtol, r->sigma_error,
                   r->profile_error, r->seconds);
   };
   report("cheapest setting with sigma_s error < 1e-3", best);

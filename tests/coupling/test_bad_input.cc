@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Every kind of bad input gets one clear error line naming parameter, value and allowed range,
 // exit code 2, and leaves no output folder behind.
-#include "coupling/dem_job.h"
+#include "coupling/jobs/dem_job.h"
 
 #include <filesystem>
 #include <fstream>
@@ -39,8 +39,9 @@ Outcome run_with(const std::string& prm_text, std::vector<std::string> overrides
   o.overrides = std::move(overrides);
   o.output_dir = dir.string();
   o.quiet = true;
+  DemJob job;
   ::testing::internal::CaptureStderr();
-  const int code = run_dem_job(o);
+  const int code = run_job(job, o);
   const std::string err = ::testing::internal::GetCapturedStderr();
   return {code, err, fs::exists(dir)};
 }
@@ -109,8 +110,9 @@ TEST(BadInput, ResumeWithoutCheckpoint) {
   JobOptions o;
   o.resume = true;
   o.output_dir = (fs::path(::testing::TempDir()) / "ratchet_no_such_run").string();
+  DemJob job;
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(run_dem_job(o), 2);
+  EXPECT_EQ(run_job(job, o), 2);
   EXPECT_NE(::testing::internal::GetCapturedStderr().find("checkpoint"), std::string::npos);
 }
 

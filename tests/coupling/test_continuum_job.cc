@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // `ratchet continuum`: bad input gets one clear error line and exit code 2 with no output
 // folder; a run writes every output it promises; a sweep names the best frequency.
-#include "coupling/continuum_job.h"
-#include "coupling/io/continuum_case.h"
+#include "coupling/continuum_case.h"
+#include "coupling/io/json.h"
 #include "coupling/io/parameter_file.h"
+#include "coupling/jobs/continuum_job.h"
 
 #include <filesystem>
 #include <fstream>
@@ -32,7 +33,8 @@ Outcome run(std::vector<std::string> overrides, const std::string& name) {
   o.quiet = true;
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
-  const int code = run_continuum_job(o);
+  ContinuumJob job;
+  const int code = run_job(job, o);
   ::testing::internal::GetCapturedStdout();
   return {code, ::testing::internal::GetCapturedStderr(), dir};
 }
@@ -61,8 +63,9 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"model/cells per section=0"}, "cells"), {"model/cells per section", "0"});
   expect_clear_error(run({"sweep/frequencies=90, x"}, "sweep"), {"sweep/frequencies", "x"});
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
-  expect_clear_error(run({"model/cells per section=100000", "model/refinements=3"}, "huge"),
-                     {"model/refinements", "4000000", "2000000"});
+  // 100000 cells x 2 sections (the default experiment) x 2^4 = 3.2 million > 2 million.
+  expect_clear_error(run({"model/cells per section=100000", "model/refinements=4"}, "huge"),
+                     {"model/refinements", "3200000", "2000000"});
 }
 
 TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {
@@ -71,21 +74,27 @@ TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {
   for (const char* f : {"parameters.prm", "summary.json", "time_series.csv", "profile.csv",
                         "fields.pvd", "fields_00000.vtu"})
     EXPECT_TRUE(fs::exists(o.dir / f)) << f;
-  const std::string summary = read(o.dir / "summary.json");
-  for (const char* key : {"\"segregation_index\"", "\"scaled_shift\"", "\"pressure_gradient\"",
-                          "\"kappa\"", "\"time_to_steady\"", "\"max_volume_error_small\"",
-                          "\"all_hold\": true", "\"status\": \"ok\""})
-    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  const io::Json summary = io::read_json((o.dir / "summary.json").string());
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["invariants"]["all_hold"], true);
+  EXPECT_TRUE(summary["invariants"]["broken"].is_array() &&
+              summary["invariants"]["broken"].empty());
+  // sigma_s is bounded by +-1 (both centroids inside [0, L_t]); psi = 2.5, 5, 10, 15 by default.
+  EXPECT_LE(std::abs(summary["segregation_index"].get<double>()), 1.0);
+  EXPECT_EQ(summary["scaled_shift"].size(), 4u);
+  for (const char* key : {"pressure_gradient", "kappa", "time_to_steady", "steps"})
+    EXPECT_TRUE(summary.contains(key)) << key;
   // The time series has a row per output (every 500 up to 3000: 7 rows) after two header lines.
   const std::string series = read(o.dir / "time_series.csv");
   EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 2 + 7);
 }
 
 TEST(ContinuumJob, RefinementsHalveEveryCell) {
-  const Outcome o = run({"model/cells per section=3", "model/refinements=2", "output/fields=false"},
+  const Outcome o = run({"channel/sections=5", "model/cells per section=3", "model/refinements=2",
+                         "output/fields=false"},
                         "refinements");
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_NE(read(o.dir / "summary.json").find("\"cells\": 60"), std::string::npos); // 3 x 5 x 4
+  EXPECT_EQ(io::read_json((o.dir / "summary.json").string())["cells"], 3 * 5 * 4);
 }
 
 TEST(ContinuumJob, SweepReportsTheBestFrequency) {
@@ -93,15 +102,25 @@ TEST(ContinuumJob, SweepReportsTheBestFrequency) {
   ASSERT_EQ(o.code, 0) << o.err;
   const std::string csv = read(o.dir / "sweep.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
-  for (const char* sub : {"N90", "N100", "N110"})
-    EXPECT_TRUE(fs::exists(o.dir / sub / "summary.json")) << sub;
-  EXPECT_NE(read(o.dir / "summary.json").find("\"best_frequency_rpm\""), std::string::npos);
+  // The best N is the argmax of sigma_s over the frequencies' own summaries.
+  double best_rpm = 0, best_sigma = -2;
+  for (double rpm : {90, 100, 110}) {
+    const io::Json one = io::read_json(
+        (o.dir / ("N" + std::to_string(static_cast<int>(rpm))) / "summary.json").string());
+    EXPECT_EQ(one["frequency_rpm"], rpm);
+    if (one["segregation_index"].get<double>() > best_sigma)
+      best_sigma = one["segregation_index"], best_rpm = rpm;
+  }
+  const io::Json sweep = io::read_json((o.dir / "summary.json").string());
+  EXPECT_EQ(sweep["best_frequency_rpm"], best_rpm);
+  EXPECT_EQ(sweep["best_segregation_index"], best_sigma);
+  EXPECT_EQ(sweep["frequencies"], 3);
 }
 
 /// The width-resolved channel of a case (layout etc. as overrides), prepared.
 continuum::ChannelProfile width_resolved(std::vector<std::string> overrides) {
   io::ParameterFile file;
-  io::ContinuumCase c;
+  ContinuumCase c;
   c.declare(file);
   overrides.push_back("model/geometry=width resolved");
   for (const auto& o : overrides) file.apply_override(o);
@@ -133,7 +152,7 @@ TEST(ContinuumCase, WallPushActsOnTheSlantedSidewalls) {
     width_resolved({"channel/layout=polyline file", "channel/sidewall file=" + walls.string(),
                     "channel/sections=2"});
     ADD_FAILURE() << "a straight channel was accepted";
-  } catch (const io::ParameterError& e) {
+  } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("model/geometry"), std::string::npos) << e.what();
   }
 }

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "coupling/io/dem_case.h"
+#include "coupling/dem_case.h"
 
-#include "coupling/base/units.h"
-#include "coupling/io/parameter_file.h"
+#include "coupling/base/parameter_error.h"
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
-namespace ratchet::io {
+namespace ratchet {
 
 void OutputParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "output");
@@ -19,10 +19,8 @@ void OutputParameters::declare(ParameterRegistry& r) {
 }
 
 void DemCase::declare(ParameterRegistry& r) {
-  species.declare(r);
+  experiment.declare(r);
   contact.declare(r);
-  channel.declare(r);
-  shaking.declare(r);
   integration.declare(r);
   initial.declare(r);
   diagnostics.declare(r);
@@ -30,21 +28,18 @@ void DemCase::declare(ParameterRegistry& r) {
   output.declare(r);
 }
 
-void convert_lengths_to_internal_units(dem::ChannelParameters& channel,
-                                       dem::ShakingParameters& shaking) {
-  if (channel.length_unit != "mm") return;
-  const double d_s_mm = shaking.small_diameter_mm;
-  for (double* length : {&channel.section_length, &channel.lower_width, &channel.offset,
-                         &channel.wall_height, &shaking.amplitude})
-    *length = units::length_from_mm(*length, d_s_mm);
-  channel.length_unit = "d_s";
-}
-
-void DemCase::convert_to_internal_units() {
-  convert_lengths_to_internal_units(channel, shaking);
-}
-
-void DemCase::validate(const dem::ChannelGeometry& geometry) const {
+dem::ChannelGeometry DemCase::prepare() {
+  experiment.convert_to_internal_units();
+  const auto& shaking = experiment.shaking;
+  const auto& species = experiment.grains;
+  const auto& channel = experiment.channel;
+  std::unique_ptr<dem::ChannelGeometry> built;
+  try {
+    built = std::make_unique<dem::ChannelGeometry>(channel);
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
+  const dem::ChannelGeometry& geometry = *built;
   if (shaking.frequency_rpm <= 0 && run.cycles > 0)
     throw ParameterError("shaking/frequency = " + format_number(shaking.frequency_rpm) +
                          " must be > 0 to run shaking cycles (allowed (0, 10000] rpm)");
@@ -57,8 +52,7 @@ void DemCase::validate(const dem::ChannelGeometry& geometry) const {
                          ": big grains cannot fit through the narrowest channel width " +
                          format_number(narrowest) + " (allowed size ratio < channel width)");
   // The settled bed (random close packing, solid fraction about 0.6) must lie below the walls.
-  const double volume = species.small_count * species.mass(dem::small) +
-                        species.big_count * species.mass(dem::big) / species.density_ratio;
+  const double volume = experiment.solid_volume(dem::small) + experiment.solid_volume(dem::big);
   const double bed = volume / (0.6 * geometry.area(0, geometry.length()));
   if (bed >= channel.wall_height)
     throw ParameterError("channel/wall height = " + format_number(channel.wall_height) +
@@ -72,6 +66,7 @@ void DemCase::validate(const dem::ChannelGeometry& geometry) const {
     std::ifstream f(initial.file);
     if (!f) throw ParameterError("initial state/file = " + initial.file + " cannot be opened");
   }
+  return geometry;
 }
 
-} // namespace ratchet::io
+} // namespace ratchet

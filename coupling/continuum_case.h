@@ -1,20 +1,18 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// All parameters of a continuum run. Grains, channel and shaking are the DEM case's own
-// sections, so one description of the experiment serves both models.
+// All parameters of a continuum run: the experiment (shared with the DEM case), the closures,
+// the discretisation, the time stepping, the output and the frequency sweep.
 
 #include "continuum/closures.h"
 #include "continuum/time_integration.h"
 #include "continuum/two_layer_model.h"
 #include "coupling/base/parameter_registry.h"
-#include "dem/channel_geometry.h"
-#include "dem/grain_store.h"
-#include "dem/shaking.h"
+#include "coupling/experiment.h"
 
 #include <string>
 #include <vector>
 
-namespace ratchet::io {
+namespace ratchet {
 
 struct ContinuumModelParameters {
   std::string geometry = "homogenised"; ///< homogenised | width resolved
@@ -41,9 +39,7 @@ struct SweepParameters {
 };
 
 struct ContinuumCase {
-  dem::SpeciesParameters grains;
-  dem::ChannelParameters channel;
-  dem::ShakingParameters shaking;
+  Experiment experiment;
   continuum::ClosureParameters closures;
   ContinuumModelParameters model;
   continuum::TimeParameters time;
@@ -52,19 +48,19 @@ struct ContinuumCase {
 
   ContinuumCase();
   void declare(ParameterRegistry& r);
-  /// Lengths to d_s, the closure table read (relative to `case_dir`), cross-parameter checks.
-  /// Throws ParameterError naming parameter, value and allowed range.
+  /// Lengths to d_s, the closure table read (relative to `case_dir`), the mixture's density
+  /// ratio given to the closures, cross-parameter checks. Throws ParameterError naming
+  /// parameter, value and allowed range.
   void prepare(const std::string& case_dir);
 
   /// The channel as the model sees it, for the selected geometry variant.
   continuum::ChannelProfile profile() const;
-  /// The initial layers on the model's nodes (both volumes exact).
-  continuum::Vector initial_state(const continuum::TwoLayerModel& model) const;
-  /// Solid volume of each species (grain counts times grain volume).
-  double small_volume() const;
-  double big_volume() const;
+  /// Cells of the whole mesh.
+  unsigned int cells() const {
+    return static_cast<unsigned int>(model.cells(experiment.channel.sections));
+  }
   /// The frequencies to run: the sweep list, or shaking/frequency alone.
   std::vector<double> frequencies() const;
 };
 
-} // namespace ratchet::io
+} // namespace ratchet

@@ -4,18 +4,16 @@
 // span several modules (grains that cannot fit, walls below the bed).
 
 #include "coupling/base/parameter_registry.h"
-#include "dem/channel_geometry.h"
+#include "coupling/experiment.h"
 #include "dem/contact_law.h"
 #include "dem/dem_system.h"
 #include "dem/diagnostics.h"
-#include "dem/grain_store.h"
 #include "dem/initial_state.h"
 #include "dem/run.h"
-#include "dem/shaking.h"
 
 #include <string>
 
-namespace ratchet::io {
+namespace ratchet {
 
 struct OutputParameters {
   std::string directory = "ratchet-output"; ///< output folder (relative to the working dir)
@@ -23,15 +21,9 @@ struct OutputParameters {
   void declare(ParameterRegistry& r);
 };
 
-/// Lengths written in mm (channel/length unit) to d_s: the one place where this happens.
-void convert_lengths_to_internal_units(dem::ChannelParameters& channel,
-                                       dem::ShakingParameters& shaking);
-
 struct DemCase {
-  dem::SpeciesParameters species;
+  Experiment experiment;
   dem::ContactParameters contact;
-  dem::ChannelParameters channel;
-  dem::ShakingParameters shaking;
   dem::IntegrationParameters integration;
   dem::InitialStateParameters initial;
   dem::DiagnosticsParameters diagnostics;
@@ -39,10 +31,10 @@ struct DemCase {
   OutputParameters output;
 
   void declare(ParameterRegistry& r);
-  /// Lengths given in mm (channel/length unit) to d_s: the one place where this happens.
-  void convert_to_internal_units();
-  /// Cross-parameter checks; throws ParameterError naming parameter, value and allowed range.
-  void validate(const dem::ChannelGeometry& geometry) const;
+  /// Lengths to d_s, then the cross-parameter checks (grains that cannot fit, walls below the
+  /// bed, a missing state file). Returns the channel. Throws ParameterError naming parameter,
+  /// value and allowed range.
+  dem::ChannelGeometry prepare();
 };
 
-} // namespace ratchet::io
+} // namespace ratchet

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The scaffold every subcommand runs on: parse the case and its --set overrides, validate,
+// apply the output-folder policy, record parameters.prm, run, write the summary, and map the
+// outcome to one status vocabulary and its exit code (docs/summary-json.md):
+//   completed         0  the run finished and every check holds
+//   failed            1  runtime or numerical failure (the summary names the error)
+//   parameter error   2  invalid input or usage; nothing is written
+//   invariant broken  3  the run finished but broke an invariant; results written, not to trust
+
+#include "coupling/base/parameter_registry.h"
+#include "coupling/io/json.h"
+#include "coupling/io/parameter_file.h"
+#include "coupling/jobs/job_options.h"
+#include "coupling/jobs/output_folder.h"
+
+#include <exception>
+#include <string>
+
+namespace ratchet {
+
+enum class Status { completed, failed, parameter_error, invariant_broken };
+const char* status_name(Status s);
+int exit_code(Status s);
+
+class Job {
+public:
+  virtual ~Job() = default;
+  /// Declare every parameter of the job (bound to the job's case).
+  virtual void declare(ParameterRegistry& r) = 0;
+  /// Cross-parameter checks and preparation after parsing (`case_dir`: the case file's folder,
+  /// for relative paths). Returns a one-line description for --validate. Throws
+  /// ParameterError.
+  virtual std::string prepare(const std::string& case_dir) = 0;
+  /// output/directory of the case, used without --output-dir.
+  virtual std::string default_output_directory() const = 0;
+  /// Whether --resume applies (a checkpointed run).
+  virtual bool resumable() const { return false; }
+  /// Run and write the results into `out`. Throws on a runtime failure.
+  virtual Status run(OutputFolder& out, const JobOptions& options) = 0;
+  /// After a runtime failure: write what helps to understand it (failed state, partial
+  /// series) and add to the summary, which the scaffold writes.
+  virtual void write_failure(OutputFolder& /*out*/, io::Json& /*summary*/) {}
+};
+
+/// Everything between the command line and the job: returns the exit code.
+int run_job(Job& job, const JobOptions& options);
+
+/// The documented parameter file: defaults, then the case file and --set overrides applied.
+std::string job_parameters(Job& job, const JobOptions& options);
+
+} // namespace ratchet
