@@ -5,6 +5,7 @@
 #include "coupling/channel_mapping.h"
 
 #include <algorithm>
+#include <deal.II/base/multithread_info.h>
 
 namespace ratchet {
 
@@ -18,6 +19,10 @@ bool ContinuumResult::frozen(continuum::Layer l) const {
 ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
                               const ContinuumObserver& observer) {
   const double t0 = wall_now();
+  // A few hundred unknowns in 1D: deal.II's thread pool for vector operations costs more than
+  // it gives (measured: about a fifth of the run time spent in TBB and sched_yield), and a
+  // fixed serial order makes every run of a case give the same bits.
+  dealii::MultithreadInfo::set_thread_limit(1);
   const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
   continuum::TwoLayerModel model(c.profile(), c.cells(), closures);
   continuum::Vector h = initial_layers(model, c.experiment, c.model.initial_layers);

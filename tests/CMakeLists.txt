@@ -2,9 +2,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# ratchet_add_tests(NAME LABEL tier LIBS targets... SOURCES files... [DEALII] [THREADS n])
-# One GoogleTest executable; each TEST becomes its own ctest entry, labelled with the part
-# (folder) and the tier: unit (one function against a closed form or a constructed state,
+# ratchet_add_tests(NAME LABEL tier LIBS targets... SOURCES files... [DEALII])
+# One GoogleTest executable; each TEST becomes its own ctest entry, named after the part
+# (folder/Suite.Test) and labelled with its tier: unit (one function against a closed form or a constructed state,
 # < 1 s), verification (physics against theory or an independent oracle), regression (stored
 # outputs), slow (> 10 s; still in the README test command). DEM test processes get one
 # OpenMP thread: ctest -j2 runs two at once on the 2 CI cores, and spinning barriers suffer
@@ -20,13 +20,16 @@ function(ratchet_add_tests name)
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   endif()
   target_compile_definitions(${name} PRIVATE RATCHET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${part};${T_LABEL}" ENVIRONMENT OMP_NUM_THREADS=1)
+  # One label a test (gtest_discover_tests flattens a list-valued property); the part is in
+  # the name: dem/..., continuum/..., coupling/...
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${part}/"
+                       PROPERTIES LABELS ${T_LABEL} ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
 add_subdirectory(dem)
 add_subdirectory(continuum)
 add_subdirectory(coupling)
+add_subdirectory(regression)
 
 # Every shipped case must parse and pass the cross-parameter checks.
 file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.prm)
@@ -38,7 +41,7 @@ foreach(case_file ${case_files})
     set(model continuum)
   endif()
   add_test(NAME case_valid/${name} COMMAND ratchet ${model} ${case_file} --validate)
-  set_tests_properties(case_valid/${name} PROPERTIES LABELS "cases;unit")
+  set_tests_properties(case_valid/${name} PROPERTIES LABELS unit)
 endforeach()
 
 # Benchmarks: built, never run by ctest (see docs/benchmarks.md).

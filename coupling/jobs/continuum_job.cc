@@ -6,7 +6,6 @@
 #include "coupling/version.h"
 
 #include <cstdio>
-#include <deal.II/base/multithread_info.h>
 
 namespace ratchet {
 
@@ -23,9 +22,6 @@ std::string ContinuumJob::prepare(const std::string& case_dir) {
 
 Status ContinuumJob::run(OutputFolder& out, const JobOptions& opt) {
   const double t_start = wall_now();
-  // A few hundred unknowns in 1D: deal.II's thread pool for vector operations costs more than
-  // it gives (measured: about a fifth of the run time spent in TBB and sched_yield).
-  dealii::MultithreadInfo::set_thread_limit(1);
   const auto frequencies = case_.frequencies();
   const bool sweep = frequencies.size() > 1;
   std::printf("Ratchet %s continuum: %s, %d sections, %u cells, %zu frequenc%s\n", kVersion,

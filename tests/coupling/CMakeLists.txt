@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Tests of the bridge: parameter files, I/O, jobs and the executable's contract.
 ratchet_add_tests(coupling_unit_tests LABEL unit DEALII LIBS ratchet_jobs
-  SOURCES test_bad_input.cc test_hdf5_output.cc test_length_unit.cc test_continuum_job.cc)
+  SOURCES test_bad_input.cc test_hdf5_output.cc test_length_unit.cc test_continuum_job.cc
+          test_library_runs.cc)
 
 # The executable's contract: each command line gives exactly its documented exit code.
 function(cli_test name code)
@@ -9,7 +10,7 @@ function(cli_test name code)
            COMMAND sh -c "\"$0\" \"$@\" >/dev/null 2>&1; rc=$?; [ $rc -eq ${code} ] || \
                           { echo \"exit code $rc, expected ${code}\"; exit 1; }"
                    $<TARGET_FILE:ratchet> ${ARGN})
-  set_tests_properties(cli/${name} PROPERTIES LABELS "cli;unit")
+  set_tests_properties(cli/${name} PROPERTIES LABELS unit)
 endfunction()
 cli_test(help 0 --help)
 cli_test(version 0 --version)

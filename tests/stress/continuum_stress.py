@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""The full stress grid of the continuum model (issue 3, part 5), one factor at a time around
-the default case plus hard combinations. Each case must finish with its invariants intact
-(volume error <= 1e-12, min h >= -1e-14, energy rise <= rtol |E|, finite numbers) or stop
-with a clear message (exit code 1 and one 'ratchet:' line). Prints a Markdown table.
+"""The full stress grid of the continuum model, one factor at a time around the paper's
+60-degree channel with constant illustrative closures, plus hard combinations. Each case must
+finish with its invariants intact (volume error <= 1e-12, min h >= -1e-14, energy rise <=
+rtol |E|, finite numbers). A case listed in EXPECTED_TO_STOP must instead stop with a clear
+message (exit code 1 and one 'ratchet:' line); any other stop is a failure, so a case that
+finishes today cannot quietly start to stop. Prints a Markdown table.
 
 Usage: continuum_stress.py [path/to/ratchet] > table.md
 """
@@ -14,7 +16,11 @@ import tempfile
 import time
 
 ratchet = sys.argv[1] if len(sys.argv) > 1 else "build/ratchet"
-# Default case: L_t = 125.575, H0 = (V_s + V_b) / area = 1.464, so K g H0 / L_t = 0.01166.
+# The paper's 60-degree channel: L_t = 125.575, H0 = (V_s + V_b) / area = 1.464, so
+# K g H0 / L_t = 0.01166.
+paper = ["grains/small count=5000", "grains/big count=1825", "channel/sections=5",
+         "channel/section length=25.115", "channel/lower width=14"]
+EXPECTED_TO_STOP = set()  # names of cases that must stop with a clear message
 push_scale = 0.01166
 
 def push(b):  # f_b = 2 f_s, f_s = B K g H0 / L_t
@@ -29,8 +35,7 @@ cases += [(f"r = {r}", [f"closures/pressure factor={r}"]) for r in (0, 0.5, 0.9,
 cases += [(f"initial {s}", [f"model/initial layers={s}"]) for s in ("left half", "jump")]
 cases += [("no big grains", ["grains/big count=0"]), ("no small grains", ["grains/small count=0"])]
 cases += [(f"{5 * n} cells", [f"model/cells per section={n}"]) for n in (2, 400, 2000)]
-# Loose tolerances on a fine mesh (superlinear in the cells until session 5, docs/continuum.md),
-# and atol = rtol, which once let a boundary node blow up.
+# Loose tolerances on a fine mesh (docs/continuum.md: stage derivatives), and atol = rtol.
 cases += [("2000 cells, rtol 1e-3", ["model/cells per section=400", "time/relative tolerance=1e-3",
                                      "time/absolute tolerance=1e-6", "time/steady tolerance=1e-2"]),
           ("2000 cells, rtol = atol = 1e-3", ["model/cells per section=400",
@@ -52,7 +57,7 @@ for name, sets in cases:
     out = tempfile.mkdtemp(prefix="stress_")
     os.rmdir(out)
     args = [ratchet, "continuum", "--quiet", "--output-dir", out, "--set", "output/fields=false"]
-    for s in sets:
+    for s in paper + sets:
         args += ["--set", s]
     t0 = time.time()
     p = subprocess.run(args, capture_output=True, text=True, timeout=1800)
@@ -60,15 +65,17 @@ for name, sets in cases:
     if p.returncode not in (0, 3):  # 3: finished, but an invariant broke (summary.json says which)
         msg = [l for l in p.stderr.splitlines() if l.startswith("ratchet:")]
         clear = p.returncode in (1, 2) and len(msg) == 1
-        failures += not clear
-        print(f"| {name} | {'stopped: ' if clear else 'UNCLEAR FAILURE: '}{(msg or [p.stderr.strip()])[-1]} | | | {wall:.2f} | | | |")
+        expected = clear and name in EXPECTED_TO_STOP
+        failures += not expected
+        verdict = "stopped: " if expected else ("STOPPED: " if clear else "UNCLEAR FAILURE: ")
+        print(f"| {name} | {verdict}{(msg or [p.stderr.strip()])[-1]} | | | {wall:.2f} | | | |")
         continue
     s = json.load(open(os.path.join(out, "summary.json")))
     inv = s["invariants"]
     vol = max(inv["max_volume_error_big"], inv["max_volume_error_small"])
     # The integrated energy may rise by what the time error allows: rtol |E| (see the tests).
     rise = inv["max_energy_rise"] / (inv["relative_tolerance"] * max(abs(inv["final_energy"]), 1e-300))
-    ok = inv["all_hold"]  # the bounds of continuum::invariant_violations
+    ok = inv["all_hold"] and name not in EXPECTED_TO_STOP  # continuum::invariant_violations
     failures += not ok
     print(f"| {name} | {'ok' if ok else 'INVARIANT BROKEN'}{'' if s['steady'] else ' (not steady)'} | "
           f"{s['segregation_index']:.4f} | {s['steps']} | {wall:.2f} | {vol:.1e} | "
