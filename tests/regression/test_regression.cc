@@ -33,6 +33,10 @@ struct RegressionCase {
   double rtol, atol;
 };
 
+void PrintTo(const RegressionCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
 const fs::path references = fs::path(RATCHET_SOURCE_DIR) / "tests" / "regression";
 /// Keys and columns that are timings or describe the build, not the results.
 const std::set<std::string> not_compared{"wall_seconds", "stage_seconds", "ratchet_version",
