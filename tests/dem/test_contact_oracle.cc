@@ -39,6 +39,7 @@
 #include "dem/initial_state.h"
 #include "tests/dem/test_support.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -65,30 +66,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kOps = 32; // K above: operations per contact force, both implementations
 
-struct Vec {
-  double x = 0, y = 0, z = 0;
-};
-Vec operator+(Vec a, Vec b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-Vec operator-(Vec a, Vec b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-Vec operator-(Vec a) {
-  return {-a.x, -a.y, -a.z};
-}
-Vec operator*(double s, Vec a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-double dot(Vec a, Vec b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-Vec cross(Vec a, Vec b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double norm(Vec a) {
-  return std::sqrt(dot(a, a));
-}
+using Vec = Eigen::Vector3d;
 
 // ----- The law, from the paper ------------------------------------------------------------
 
@@ -106,16 +84,16 @@ Law paper_law(const ContactParameters& p, double m_e, double friction_factor = 1
 enum class Regime { sticking, sliding, clamped };
 
 struct LawResult {
-  Vec f;
+  Vec f = Vec::Zero();
   Regime regime;
 };
 
 LawResult law_force(const Law& c, Vec n, double delta, Vec u) {
-  const double un = dot(u, n);
+  const double un = u.dot(n);
   const double spring_dashpot = c.k * delta - c.c_n * un;
   const double fn = std::max(0.0, spring_dashpot);
   const Vec ut = u - un * n;
-  const double slip = norm(ut);
+  const double slip = ut.norm();
   const double viscous = c.c_t * slip, coulomb = c.mu * fn;
   LawResult r;
   r.f = fn * n;
@@ -177,7 +155,7 @@ OracleChannel oracle_channel(const ChannelParameters& c) {
 // ----- The brute-force evaluation ----------------------------------------------------------
 
 struct Grain {
-  Vec p, v, w;
+  Vec p = Vec::Zero(), v = Vec::Zero(), w = Vec::Zero();
   double r, m;
   Species s;
 };
@@ -231,17 +209,17 @@ Oracle brute_force(const OracleInput& in) {
   double X = L;
   double x_extent = 0, z_top = 0;
   for (const auto& s : ch.walls) x_extent = std::max({x_extent, std::abs(s.a.x), std::abs(s.b.x)});
-  for (const auto& q : g) z_top = std::max(z_top, std::abs(q.p.z));
+  for (const auto& q : g) z_top = std::max(z_top, std::abs(q.p.z()));
   X += 2 * x_extent + z_top + ch.height;
 
   Oracle o;
   o.X = X;
-  o.f.assign(n, Vec{}), o.t.assign(n, Vec{});
+  o.f.assign(n, Vec::Zero()), o.t.assign(n, Vec::Zero());
   o.bound_sum.assign(n, 0), o.force_sum.assign(n, 0), o.contacts_of.assign(n, 0);
   o.body.assign(n, 0);
   auto book = [&](std::size_t i, const Law& c, Vec u, const LawResult& r) {
-    const double fmag = norm(r.f);
-    o.bound_sum[i] += c.k * X + (c.c_n + c.c_t) * norm(u) + fmag;
+    const double fmag = r.f.norm();
+    o.bound_sum[i] += c.k * X + (c.c_n + c.c_t) * u.norm() + fmag;
     o.force_sum[i] += fmag;
     ++o.contacts_of[i];
   };
@@ -256,36 +234,36 @@ Oracle brute_force(const OracleInput& in) {
     for (std::size_t j = i + 1; j < n; ++j) {
       Vec d = g[i].p - g[j].p;
       if (ch.periodic) { // minimum image along y
-        if (d.y > 0.5 * L) d.y -= L;
-        if (d.y < -0.5 * L) d.y += L;
+        if (d.y() > 0.5 * L) d.y() -= L;
+        if (d.y() < -0.5 * L) d.y() += L;
       }
-      const double dist = norm(d), reach = g[i].r + g[j].r;
+      const double dist = d.norm(), reach = g[i].r + g[j].r;
       o.threshold_margin = std::min(o.threshold_margin, std::abs(dist - reach));
       if (!(dist < reach)) continue;
       const Vec nrm = (1.0 / dist) * d; // from j to i
       const double delta = reach - dist;
-      const Vec ci = g[i].v + cross(g[i].w, -g[i].r * nrm); // contact point velocities
-      const Vec cj = g[j].v + cross(g[j].w, g[j].r * nrm);
+      const Vec ci = g[i].v + g[i].w.cross(-g[i].r * nrm); // contact point velocities
+      const Vec cj = g[j].v + g[j].w.cross(g[j].r * nrm);
       const Vec u = ci - cj;
       const double m_e = g[i].m * g[j].m / (g[i].m + g[j].m);
       const Law c = paper_law(in.contact, m_e, in.friction_factor);
       const LawResult r = law_force(c, nrm, delta, u);
       o.f[i] = o.f[i] + r.f, o.f[j] = o.f[j] - r.f;
-      o.t[i] = o.t[i] + cross(-g[i].r * nrm, r.f);
-      o.t[j] = o.t[j] + cross(g[j].r * nrm, -r.f);
+      o.t[i] = o.t[i] + (-g[i].r * nrm).cross(r.f);
+      o.t[j] = o.t[j] + (g[j].r * nrm).cross(-r.f);
       book(i, c, u, r), book(j, c, u, r), book_contact(c, r, delta);
       ++o.pairs;
       o.max_overlap = std::max(o.max_overlap, delta / (2.0 * std::min(g[i].r, g[j].r)));
       if (g[i].s != g[j].s) {
         const std::size_t b = g[i].s == big ? i : j, s = g[i].s == big ? j : i;
-        if (g[b].p.z > g[s].p.z) {              // a big grain above a small one
+        if (g[b].p.z() > g[s].p.z()) {          // a big grain above a small one
           const Vec n_sb = b == i ? nrm : -nrm; // from the small grain to the big one
           const Vec at = g[s].p + (g[s].r - 0.5 * delta) * n_sb; // middle of the overlap
-          const double down = -(s == i ? r.f.z : -r.f.z);        // on the small one, downward
+          const double down = -(s == i ? r.f.z() : -r.f.z());    // on the small one, downward
           o.interface[{
             static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(b)}] = {
-              at.y, at.z, down, 0.5 * delta,
-              kOps * kEps * (c.k * X + (c.c_n + c.c_t) * norm(u) + norm(r.f))};
+              at.y(), at.z(), down, 0.5 * delta,
+              kOps * kEps * (c.k * X + (c.c_n + c.c_t) * u.norm() + r.f.norm())};
         }
       }
     }
@@ -298,7 +276,7 @@ Oracle brute_force(const OracleInput& in) {
     const Grain& q = g[i];
     const Law c = paper_law(in.contact, q.m, in.friction_factor); // a wall: m_e = m_i
     struct Touch {
-      Vec e;
+      Vec e = Vec::Zero();
       bool vertex;
       Point where; ///< the vertex, unwrapped to the grain's frame
       std::size_t segment;
@@ -308,15 +286,15 @@ Oracle brute_force(const OracleInput& in) {
     for (double shift : images)
       for (std::size_t w = 0; w < ch.walls.size(); ++w) {
         const Segment& s = ch.walls[w];
-        const double py = q.p.y - shift;
+        const double py = q.p.y() - shift;
         const double tx = s.b.x - s.a.x, ty = s.b.y - s.a.y;
-        double u = ((q.p.x - s.a.x) * tx + (py - s.a.y) * ty) / (tx * tx + ty * ty);
+        double u = ((q.p.x() - s.a.x) * tx + (py - s.a.y) * ty) / (tx * tx + ty * ty);
         const bool vertex = u <= 0 || u >= 1;
         u = std::clamp(u, 0.0, 1.0);
         const Point cp{s.a.x + u * tx, s.a.y + u * ty};
-        const Vec e{q.p.x - cp.x, py - cp.y, q.p.z > ch.height ? q.p.z - ch.height : 0.0};
-        o.threshold_margin = std::min(o.threshold_margin, std::abs(norm(e) - q.r));
-        if (dot(e, e) < q.r * q.r) touches.push_back({e, vertex, {cp.x, cp.y + shift}, w, shift});
+        const Vec e{q.p.x() - cp.x, py - cp.y, q.p.z() > ch.height ? q.p.z() - ch.height : 0.0};
+        o.threshold_margin = std::min(o.threshold_margin, std::abs(e.norm() - q.r));
+        if (e.dot(e) < q.r * q.r) touches.push_back({e, vertex, {cp.x, cp.y + shift}, w, shift});
       }
     for (std::size_t a = 0; a < touches.size(); ++a) {
       const Touch& t = touches[a];
@@ -334,37 +312,37 @@ Oracle brute_force(const OracleInput& in) {
         if (shadowed) continue;
         ++o.vertices;
       }
-      const double dist = norm(t.e), delta = q.r - dist;
+      const double dist = t.e.norm(), delta = q.r - dist;
       const Vec nrm = (1.0 / dist) * t.e;
-      const Vec u = q.v + cross(q.w, -q.r * nrm);
+      const Vec u = q.v + q.w.cross(-q.r * nrm);
       const LawResult r = law_force(c, nrm, delta, u);
       o.f[i] = o.f[i] + r.f;
-      o.t[i] = o.t[i] + cross(-q.r * nrm, r.f);
+      o.t[i] = o.t[i] + (-q.r * nrm).cross(r.f);
       book(i, c, u, r), book_contact(c, r, delta);
       ++o.walls;
-      if (t.e.z > 0) ++o.rims;
+      if (t.e.z() > 0) ++o.rims;
       o.max_overlap = std::max(o.max_overlap, delta / (2.0 * q.r));
     }
     // The base plane.
-    o.threshold_margin = std::min(o.threshold_margin, std::abs(q.p.z - q.r));
-    if (q.p.z < q.r) {
+    o.threshold_margin = std::min(o.threshold_margin, std::abs(q.p.z() - q.r));
+    if (q.p.z() < q.r) {
       const Vec nrm{0, 0, 1};
-      const double delta = q.r - q.p.z;
-      const Vec u = q.v + cross(q.w, -q.r * nrm);
+      const double delta = q.r - q.p.z();
+      const Vec u = q.v + q.w.cross(-q.r * nrm);
       const LawResult r = law_force(c, nrm, delta, u);
       o.f[i] = o.f[i] + r.f;
-      o.t[i] = o.t[i] + cross(-q.r * nrm, r.f);
+      o.t[i] = o.t[i] + (-q.r * nrm).cross(r.f);
       book(i, c, u, r), book_contact(c, r, delta);
       ++o.base;
-      o.base_force += r.f.z;
-      o.base_bound += kOps * kEps * (c.k * X + (c.c_n + c.c_t) * norm(u) + norm(r.f));
+      o.base_force += r.f.z();
+      o.base_bound += kOps * kEps * (c.k * X + (c.c_n + c.c_t) * u.norm() + r.f.norm());
       o.max_overlap = std::max(o.max_overlap, delta / (2.0 * q.r));
     }
     // Body forces.
     const Vec body{q.m * in.body.frame_acceleration, q.m * in.body.axial[q.s],
                    -q.m * in.body.gravity};
     o.f[i] = o.f[i] + body;
-    o.body[i] = norm(body);
+    o.body[i] = body.norm();
   }
   return o;
 }
@@ -413,7 +391,8 @@ Mismatch compare_loads(const GrainStore& g, const OracleInput& in, const Oracle&
         std::numeric_limits<double>::min();
     const double tol_t = in.grains[i].r * tol_f;
     const double fp[3] = {g.fx[i], g.fy[i], g.fz[i]}, tp[3] = {g.tx[i], g.ty[i], g.tz[i]};
-    const double fo[3] = {o.f[i].x, o.f[i].y, o.f[i].z}, to[3] = {o.t[i].x, o.t[i].y, o.t[i].z};
+    const double fo[3] = {o.f[i].x(), o.f[i].y(), o.f[i].z()},
+                 to[3] = {o.t[i].x(), o.t[i].y(), o.t[i].z()};
     double worst = 0;
     for (int k = 0; k < 3; ++k) {
       worst = std::max({worst, std::abs(fp[k] - fo[k]) / tol_f, std::abs(tp[k] - to[k]) / tol_t});
@@ -516,7 +495,7 @@ void random_bed(testing::Scene& s, std::uint64_t seed, int attempts, double v_ma
   const double uw = c.upper_width();
   struct Placed {
     Species s;
-    Vec p;
+    Vec p = Vec::Zero();
   };
   std::vector<Placed> placed;
   for (int k = c.periodic ? 0 : 1; k < c.sections; ++k) { // tooth tips (+-l_w/2, k L_s)
@@ -544,18 +523,18 @@ void random_bed(testing::Scene& s, std::uint64_t seed, int attempts, double v_ma
     const double r = 0.5 * s.species.diameter(sp);
     const Vec p{rng.uniform(geo.x_min(), geo.x_max()), rng.uniform(0, L),
                 rng.uniform(r - 0.1, H + 0.6)};
-    if (!geo.contains(p.x, p.y) || geo.wall_distance(p.x, p.y) < r - max_overlap) continue;
+    if (!geo.contains(p.x(), p.y()) || geo.wall_distance(p.x(), p.y()) < r - max_overlap) continue;
     bool ok = true;
     for (const auto& q : placed) {
       Vec d = p - q.p;
-      if (c.periodic) d.y -= L * std::round(d.y / L);
-      if (norm(d) < r + 0.5 * s.species.diameter(q.s) - max_overlap) ok = false;
+      if (c.periodic) d.y() -= L * std::round(d.y() / L);
+      if (d.norm() < r + 0.5 * s.species.diameter(q.s) - max_overlap) ok = false;
     }
     if (ok) placed.push_back({sp, p});
   }
   GrainStore& g = s.system->grains();
   for (const auto& q : placed) {
-    g.add(s.species, q.s, q.p.x, q.p.y, q.p.z, rng.uniform(-v_max, v_max),
+    g.add(s.species, q.s, q.p.x(), q.p.y(), q.p.z(), rng.uniform(-v_max, v_max),
           rng.uniform(-v_max, v_max), rng.uniform(-v_max, v_max));
     g.wx.back() = rng.uniform(-w_max, w_max);
     g.wy.back() = rng.uniform(-w_max, w_max);

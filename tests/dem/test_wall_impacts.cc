@@ -23,6 +23,7 @@
 #include "dem/contact_law.h"
 #include "dem/dem_system.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <limits>
@@ -37,27 +38,7 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 /// coordinate at the impact points.
 constexpr double kTheta = 8 * kEps * 45;
 
-struct Vec {
-  double x = 0, y = 0, z = 0;
-};
-Vec operator+(Vec a, Vec b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-Vec operator-(Vec a, Vec b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-Vec operator*(double s, Vec a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-double dot(Vec a, Vec b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-Vec cross(Vec a, Vec b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-double norm(Vec a) {
-  return std::sqrt(dot(a, a));
-}
+using Vec = Eigen::Vector3d;
 
 /// Where a grain is thrown: a sidewall of the channel below (taper alpha, right or left) at
 /// y = 20, or an end wall, at height 50 (walls 100 high, far from the base and the rim).
@@ -85,9 +66,9 @@ ChannelGeometry channel(double alpha_deg) {
 }
 
 struct Frame {
-  Vec point;  ///< a point of the wall
-  Vec n;      ///< inward unit normal
-  Vec across; ///< horizontal unit tangent
+  Vec point = Vec::Zero();  ///< a point of the wall
+  Vec n = Vec::Zero();      ///< inward unit normal
+  Vec across = Vec::Zero(); ///< horizontal unit tangent
 };
 
 Frame frame(const Wall& w) {
@@ -125,11 +106,11 @@ WallLaw wall_law(Species s) {
 }
 
 struct Rebound {
-  Vec v, w;    ///< after the contact
-  double e;    ///< -v'.n / v.n
-  double dt;   ///< the time step used
-  int steps;   ///< steps with a force acting
-  Frame frame; ///< of the wall hit
+  Vec v = Vec::Zero(), w = Vec::Zero(); ///< after the contact
+  double e;                             ///< -v'.n / v.n
+  double dt;                            ///< the time step used
+  int steps;                            ///< steps with a force acting
+  Frame frame;                          ///< of the wall hit
 };
 
 /// Throws a grain at the wall with normal speed vn, tangential velocity vt and spin w0, from a
@@ -151,8 +132,8 @@ Rebound impact(const Wall& wall, Species sp, double vn, Vec vt, Vec w0,
   const Vec p = f.point + (r + 0.5 * vn * sys.dt()) * f.n;
   const Vec v = vt - vn * f.n;
   GrainStore& g = sys.grains();
-  g.add(species, sp, p.x, p.y, p.z, v.x, v.y, v.z);
-  g.wx[0] = w0.x, g.wy[0] = w0.y, g.wz[0] = w0.z;
+  g.add(species, sp, p.x(), p.y(), p.z(), v.x(), v.y(), v.z());
+  g.wx[0] = w0.x(), g.wy[0] = w0.y(), g.wz[0] = w0.z();
   sys.prepare();
   Rebound out;
   out.frame = f, out.dt = sys.dt(), out.steps = 0;
@@ -160,12 +141,12 @@ Rebound impact(const Wall& wall, Species sp, double vn, Vec vt, Vec w0,
     const Vec before{g.vx[0], g.vy[0], g.vz[0]};
     sys.step();
     const Vec now{g.vx[0], g.vy[0], g.vz[0]};
-    out.steps += before.x != now.x || before.y != now.y || before.z != now.z;
-    const double gap = dot(Vec{g.x[0], g.y[0], g.z[0]} - f.point, f.n) - r;
-    if (gap > 0 && dot(now, f.n) > 0) break;
+    out.steps += before.x() != now.x() || before.y() != now.y() || before.z() != now.z();
+    const double gap = (Vec{g.x[0], g.y[0], g.z[0]} - f.point).dot(f.n) - r;
+    if (gap > 0 && now.dot(f.n) > 0) break;
   }
   out.v = {g.vx[0], g.vy[0], g.vz[0]}, out.w = {g.wx[0], g.wy[0], g.wz[0]};
-  out.e = dot(out.v, f.n) / vn;
+  out.e = out.v.dot(f.n) / vn;
   return out;
 }
 
@@ -182,13 +163,13 @@ TEST(WallImpact, NormalRestitutionOfSideAndEndWalls) {
       const WallLaw u = wall_law(sp);
       const NormalImpactTheory t(u.k, u.c_n, u.m);
       const double e = t.clamped_restitution();
-      const Rebound r = impact(wall, sp, 1.0, {}, {});
+      const Rebound r = impact(wall, sp, 1.0, Vec::Zero(), Vec::Zero());
       EXPECT_NEAR(r.e, e, 2 * t.beta * r.dt * e);
       EXPECT_NEAR(r.steps * r.dt, t.clamped_duration(), 2 * r.dt);
       const Vec tangential = r.v - r.e * r.frame.n;
       const double round_off = kTheta / u.r * (1 + e);
-      EXPECT_LE(norm(tangential), round_off);
-      EXPECT_LE(norm(r.w), 2.5 / u.r * round_off);
+      EXPECT_LE(tangential.norm(), round_off);
+      EXPECT_LE(r.w.norm(), 2.5 / u.r * round_off);
     }
 }
 
@@ -201,12 +182,12 @@ TEST(WallImpact, RestitutionIsIndependentOfTheWallOrientation) {
   for (Species sp : {small, big}) {
     const WallLaw u = wall_law(sp);
     const NormalImpactTheory t(u.k, u.c_n, u.m);
-    const Rebound ref = impact(kWalls[0], sp, 1.0, {}, {});
+    const Rebound ref = impact(kWalls[0], sp, 1.0, Vec::Zero(), Vec::Zero());
     const double N = t.clamped_duration() / ref.dt + 2;
     const double tol = 2 * N * 8 * kEps * 45 * t.omega0;
     for (const auto& wall : kWalls) {
       SCOPED_TRACE(wall.name);
-      const Rebound r = impact(wall, sp, 1.0, {}, {});
+      const Rebound r = impact(wall, sp, 1.0, Vec::Zero(), Vec::Zero());
       EXPECT_NEAR(r.e, ref.e, tol);
       EXPECT_EQ(r.steps, ref.steps);
     }
@@ -229,18 +210,18 @@ TEST(WallImpact, GrossSlidingMatchesTheCoulombImpulse) {
   const NormalImpactTheory t(u.k, u.c_n, u.m);
   for (const auto& wall : kWalls)
     for (const Vec& dir : tangents(frame(wall))) {
-      SCOPED_TRACE(std::string(wall.name) + (dir.z != 0 ? ", vertical slip" : ", horizontal"));
-      const Rebound r = impact(wall, small, 1.0, 10.0 * dir, {});
+      SCOPED_TRACE(std::string(wall.name) + (dir.z() != 0 ? ", vertical slip" : ", horizontal"));
+      const Rebound r = impact(wall, small, 1.0, 10.0 * dir, Vec::Zero());
       const double impulse = u.mu * (1 + r.e); // per unit mass, per unit v_n
       const Vec dv = r.v - 10.0 * dir - r.e * r.frame.n;
       const Vec expected_dv = -impulse * dir;
-      EXPECT_NEAR(dv.x, expected_dv.x, 1e-10);
-      EXPECT_NEAR(dv.y, expected_dv.y, 1e-10);
-      EXPECT_NEAR(dv.z, expected_dv.z, 1e-10);
-      const Vec expected_w = (2.5 * impulse / u.r) * cross(r.frame.n, dir);
-      EXPECT_NEAR(r.w.x, expected_w.x, 1e-10 / u.r);
-      EXPECT_NEAR(r.w.y, expected_w.y, 1e-10 / u.r);
-      EXPECT_NEAR(r.w.z, expected_w.z, 1e-10 / u.r);
+      EXPECT_NEAR(dv.x(), expected_dv.x(), 1e-10);
+      EXPECT_NEAR(dv.y(), expected_dv.y(), 1e-10);
+      EXPECT_NEAR(dv.z(), expected_dv.z(), 1e-10);
+      const Vec expected_w = (2.5 * impulse / u.r) * r.frame.n.cross(dir);
+      EXPECT_NEAR(r.w.x(), expected_w.x(), 1e-10 / u.r);
+      EXPECT_NEAR(r.w.y(), expected_w.y(), 1e-10 / u.r);
+      EXPECT_NEAR(r.w.z(), expected_w.z(), 1e-10 / u.r);
       EXPECT_NEAR(r.e, t.clamped_restitution(), 2 * t.beta * r.dt * t.clamped_restitution());
     }
 }
@@ -278,7 +259,7 @@ TEST(WallImpact, StickingStartDecaysThenSlides) {
   const Wall* walls[] = {&kWalls[0], &kWalls[2], &kWalls[4], &kWalls[5]};
   for (const Wall* wall : walls)
     for (const Vec& dir : tangents(frame(*wall))) {
-      SCOPED_TRACE(std::string(wall->name) + (dir.z != 0 ? ", vertical slip" : ", horizontal"));
+      SCOPED_TRACE(std::string(wall->name) + (dir.z() != 0 ? ", vertical slip" : ", horizontal"));
       // The paper's dt = t_c/50, and t_c/100 and t_c/800 for the convergence check (from
       // t_c/100 on the error halves with dt; at t_c/50 the grid phase of the stick-slip
       // transition still adds a bump).
@@ -286,14 +267,14 @@ TEST(WallImpact, StickingStartDecaysThenSlides) {
       int k = 0;
       for (double spc : {50.0, 100.0, 800.0}) {
         SCOPED_TRACE(spc);
-        const Rebound r = impact(*wall, small, vn, vc0 * dir, {}, spc);
+        const Rebound r = impact(*wall, small, vn, vc0 * dir, Vec::Zero(), spc);
         const Vec dv = r.v - vc0 * dir - r.e * r.frame.n;
         const Vec expected_dv = (2.0 / 7.0 * (vc_end - vc0)) * dir;
-        const Vec expected_w = (-2.5 / u.r) * cross(r.frame.n, expected_dv);
+        const Vec expected_w = (-2.5 / u.r) * r.frame.n.cross(expected_dv);
         const double tol = 2 * lambda * r.dt * vc0; // on the change of v_c
-        EXPECT_LE(norm(dv - expected_dv), 2.0 / 7.0 * tol);
-        EXPECT_LE(norm(r.w - expected_w), 5.0 / 7.0 * tol / u.r);
-        error[k++] = norm(dv - expected_dv);
+        EXPECT_LE((dv - expected_dv).norm(), 2.0 / 7.0 * tol);
+        EXPECT_LE((r.w - expected_w).norm(), 5.0 / 7.0 * tol / u.r);
+        error[k++] = (dv - expected_dv).norm();
       }
       // Eight times smaller dt: a first-order method cuts the error eightfold; ask fourfold.
       EXPECT_LT(error[2], error[1] / 4);
@@ -308,13 +289,13 @@ TEST(WallImpact, RollingWithoutSlipFeelsNoTangentialForce) {
   const WallLaw u = wall_law(small);
   for (const auto& wall : kWalls)
     for (const Vec& dir : tangents(frame(wall))) {
-      SCOPED_TRACE(std::string(wall.name) + (dir.z != 0 ? ", vertical" : ", horizontal"));
+      SCOPED_TRACE(std::string(wall.name) + (dir.z() != 0 ? ", vertical" : ", horizontal"));
       const Frame f = frame(wall);
-      const Vec vt = 1.0 * dir, w0 = (1.0 / u.r) * cross(f.n, vt);
+      const Vec vt = 1.0 * dir, w0 = (1.0 / u.r) * f.n.cross(vt);
       const Rebound r = impact(wall, small, 1.0, vt, w0);
       const Vec dv = r.v - vt - r.e * f.n;
-      EXPECT_LE(norm(dv), 3 * kTheta / u.r);
-      EXPECT_LE(norm(r.w - w0), 3 * kTheta / u.r / u.r);
+      EXPECT_LE(dv.norm(), 3 * kTheta / u.r);
+      EXPECT_LE((r.w - w0).norm(), 3 * kTheta / u.r / u.r);
     }
 }
 
