@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <sstream>
 
 namespace ratchet {
@@ -33,13 +32,13 @@ dem::ChannelGeometry DemCase::prepare() {
   const auto& shaking = experiment.shaking;
   const auto& species = experiment.grains;
   const auto& channel = experiment.channel;
-  std::unique_ptr<dem::ChannelGeometry> built;
-  try {
-    built = std::make_unique<dem::ChannelGeometry>(channel);
-  } catch (const std::invalid_argument& e) {
-    throw ParameterError(e.what());
-  }
-  const dem::ChannelGeometry& geometry = *built;
+  const dem::ChannelGeometry geometry = [&] {
+    try {
+      return dem::ChannelGeometry(channel);
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(e.what());
+    }
+  }();
   if (shaking.frequency_rpm <= 0 && run.cycles > 0)
     throw ParameterError("shaking/frequency = " + format_number(shaking.frequency_rpm) +
                          " must be > 0 to run shaking cycles (allowed (0, 10000] rpm)");

@@ -42,7 +42,7 @@ struct DemResult {
     bool nonfinite = false;
   };
   struct Timings {
-    double total = 0, settling = 0, shaking = 0, output = 0;
+    double total = 0, settling = 0, shaking = 0; ///< writing is the reporter's
     dem::StageTimes stages;
     std::size_t list_builds = 0;
   };

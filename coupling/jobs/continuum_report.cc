@@ -3,6 +3,7 @@
 
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
+#include "coupling/jobs/job.h"
 
 #include <cmath>
 #include <cstdio>
@@ -107,7 +108,7 @@ io::Json continuum_summary(const ContinuumResult& r, const ContinuumCase& c) {
     shift[format_number(psi[k])] = r.final.scaled_shift[k];
   auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : NAN; };
   io::Json j;
-  j["status"] = r.broken.empty() ? "completed" : "invariant broken";
+  j["status"] = status_name(r.broken.empty() ? Status::completed : Status::invariant_broken);
   j["frequency_rpm"] = r.frequency_rpm;
   j["cells"] = r.cells;
   j["geometry"] = c.model.geometry;
@@ -179,7 +180,7 @@ void write_sweep(OutputFolder& out, const std::vector<ContinuumResult>& results,
   bool all_hold = true;
   for (const auto& r : results) all_hold = all_hold && r.broken.empty();
   io::Json j;
-  j["status"] = all_hold ? "completed" : "invariant broken";
+  j["status"] = status_name(all_hold ? Status::completed : Status::invariant_broken);
   j["best_frequency_rpm"] = results[best].frequency_rpm;
   j["best_segregation_index"] = results[best].final.segregation_index;
   j["frequencies"] = results.size();

@@ -3,6 +3,7 @@
 
 #include "coupling/base/units.h"
 #include "coupling/base/wall_clock.h"
+#include "coupling/jobs/job.h"
 #include "coupling/version.h"
 #include "dem/checkpoint.h"
 
@@ -72,9 +73,9 @@ void DemReporter::recover_index(int written) {
   }
 }
 
-io::Json dem_summary(const DemResult& r) {
+io::Json dem_summary(const DemResult& r, double output_seconds) {
   io::Json j;
-  j["status"] = "completed";
+  j["status"] = status_name(Status::completed);
   j["ratchet_version"] = kVersion;
   j["grains"] = {
       {"small", r.small_grains}, {"big", r.big_grains}, {"total", r.small_grains + r.big_grains}};
@@ -124,15 +125,13 @@ io::Json dem_summary(const DemResult& r) {
                         {"pair_forces", s.stages.pair_forces},
                         {"wall_forces", s.stages.wall_forces},
                         {"integration", s.stages.integration},
-                        {"output", s.output}};
+                        {"output", output_seconds}};
   j["neighbour_list_builds"] = s.list_builds;
   return j;
 }
 
-void DemReporter::write_results(const DemResult& result) {
-  write_series(result.series);
-  DemResult r = result;
-  r.seconds.output = seconds_;
+void DemReporter::write_results(const DemResult& r) {
+  write_series(r.series);
   if (case_.diagnostics.pressure) {
     std::ostringstream prof;
     prof << "y,pressure\n";
@@ -140,11 +139,11 @@ void DemReporter::write_results(const DemResult& result) {
       prof << r.pressure_bin_y[b] << "," << r.pressure_bin_mean[b] << "\n";
     out_.write("pressure_profile.csv", prof.str());
   }
-  out_.write("summary.json", dem_summary(r).dump(2) + "\n");
+  out_.write("summary.json", dem_summary(r, seconds_).dump(2) + "\n");
 
   const auto& t = r.seconds;
   const double known = t.stages.broad_search + t.stages.pair_forces + t.stages.wall_forces +
-                       t.stages.integration + t.output;
+                       t.stages.integration + seconds_;
   std::printf("\n%-28s %10s %7s\n", "stage", "seconds", "share");
   auto row = [&](const char* name, double s) {
     std::printf("%-28s %10.2f %6.1f%%\n", name, s, 100.0 * s / std::max(1e-9, t.total));
@@ -153,7 +152,7 @@ void DemReporter::write_results(const DemResult& result) {
   row("pair forces", t.stages.pair_forces);
   row("wall forces", t.stages.wall_forces);
   row("integration", t.stages.integration);
-  row("output", t.output);
+  row("output", seconds_);
   row("diagnostics and other", std::max(0.0, t.total - known));
   row("total", t.total);
   std::printf("%zu grains x %llu shaking steps in %.2f s: %.3g particle-steps/s, %.2f s per "

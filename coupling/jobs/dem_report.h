@@ -36,7 +36,7 @@ private:
   double seconds_ = 0, last_settle_line_ = 0;
 };
 
-/// summary.json of a DEM run.
-io::Json dem_summary(const DemResult& r);
+/// summary.json of a DEM run; `output_seconds`: wall seconds its reporter spent writing.
+io::Json dem_summary(const DemResult& r, double output_seconds);
 
 } // namespace ratchet
