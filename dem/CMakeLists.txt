@@ -14,6 +14,7 @@ set(dem_sources
   packed_state.cc
   pair_forces.cc
   run.cc
+  run_diagnostics.cc
   shaking.cc
   wall_forces.cc
 )

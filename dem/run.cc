@@ -44,7 +44,8 @@ double TimeSeries::window_mean(const std::string& name, double from, double to) 
 
 ShakingRun::ShakingRun(DemSystem& system, const RunParameters& run,
                        const DiagnosticsParameters& diag, RunObserver& observer)
-    : system_(system), run_(run), diag_(diag), observer_(observer) {
+    : system_(system), run_(run), diag_(diag), diagnostics_(make_diagnostics(diag)),
+      observer_(observer) {
   total_steps_ = steps_for(run.cycles);
   sample_steps_ = std::max<std::uint64_t>(1, steps_for(1.0 / diag.samples_per_cycle));
   snapshot_steps_ = steps_for(run.snapshot_interval);
@@ -65,28 +66,18 @@ double ShakingRun::cycle() const {
 void ShakingRun::setup_columns() {
   auto& c = state_.series.columns;
   c = {"time", "cycle"};
-  if (diag_.segregation) {
-    for (auto n : {"sigma_s", "small_centroid", "big_centroid", "R_s"}) c.push_back(n);
-    for (double p : diag_.shift_percentages) {
-      char buf[48];
-      std::snprintf(buf, sizeof buf, "ybar_s_%g", p);
-      c.push_back(buf);
-    }
+  needs_ = {};
+  for (const auto& d : diagnostics_) {
+    const auto more = d->columns(system_);
+    c.insert(c.end(), more.begin(), more.end());
+    needs_.energy = needs_.energy || d->needs().energy;
+    needs_.pressure = needs_.pressure || d->needs().pressure;
   }
-  if (diag_.layerwise)
-    for (int l = 0; l < diag_.layers; ++l) c.push_back("sigma_layer_" + std::to_string(l));
-  if (diag_.pressure) {
-    for (auto n : {"pressure_gradient", "scaled_pressure_gradient", "kappa"}) c.push_back(n);
-    for (int s = 0; s < system_.geometry().sections(); ++s)
-      c.push_back("pressure_section_" + std::to_string(s));
-  }
-  if (diag_.energy)
-    for (auto n : {"kinetic_translational", "kinetic_rotational", "potential", "elastic",
-                   "wall_work", "body_work", "dissipated", "energy_balance_residual"})
-      c.push_back(n);
-  for (auto n :
-       {"wall_push_small", "wall_push_big", "max_overlap", "contacts", "lost_small", "lost_big"})
-    c.push_back(n);
+}
+
+void ShakingRun::add_diagnostic(std::unique_ptr<RunDiagnostic> d) {
+  diagnostics_.push_back(std::move(d));
+  setup_columns();
 }
 
 bool ShakingRun::in_window(double cycle) const {
@@ -100,10 +91,8 @@ void ShakingRun::start() {
   state_ = RunState{};
   setup_columns();
   // Forces of the start state with what the first row needs (elastic energy, interface).
-  if (diag_.energy || diag_.pressure) system_.evaluate_forces({diag_.energy, diag_.pressure});
-  system_.take_wall_push(); // the first row averages nothing: discard the settling sums
-  const auto seg = measure_segregation(system_.grains(), system_.geometry(), {}, 0);
-  state_.initial_small_in_last_section = seg.small_in_last_section;
+  if (needs_.energy || needs_.pressure) system_.evaluate_forces(needs_);
+  for (const auto& d : diagnostics_) d->start(system_, state_);
   sample();
 }
 
@@ -118,45 +107,8 @@ double ShakingRun::run_wall_seconds() const {
 
 void ShakingRun::sample() {
   std::vector<double> row{system_.time, cycle()};
-  if (diag_.segregation) {
-    const auto s = measure_segregation(system_.grains(), system_.geometry(),
-                                       diag_.shift_percentages, diag_.layerwise ? diag_.layers : 0);
-    const double s0 = static_cast<double>(state_.initial_small_in_last_section);
-    row.insert(row.end(), {s.sigma, s.small_centroid, s.big_centroid,
-                           s0 > 0 ? 100.0 * s.small_in_last_section / s0
-                                  : std::numeric_limits<double>::quiet_NaN()});
-    row.insert(row.end(), s.scaled_shift.begin(), s.scaled_shift.end());
-    if (diag_.layerwise) row.insert(row.end(), s.layer_sigma.begin(), s.layer_sigma.end());
-  } else if (diag_.layerwise) {
-    const auto s = measure_segregation(system_.grains(), system_.geometry(), {}, diag_.layers);
-    row.insert(row.end(), s.layer_sigma.begin(), s.layer_sigma.end());
-  }
-  if (diag_.pressure) {
-    const auto p = measure_interfacial_pressure(system_, system_.interface_contacts(),
-                                                diag_.pressure_bins_per_section);
-    row.insert(row.end(), {p.gradient, p.scaled_gradient, p.kappa});
-    row.insert(row.end(), p.section_mean.begin(), p.section_mean.end());
-    if (in_window(cycle()) && state_.shaking_step > 0) {
-      state_.pressure_bins_sum.resize(p.bin_y.size(), 0.0);
-      for (std::size_t b = 0; b < p.bin_y.size(); ++b)
-        state_.pressure_bins_sum[b] += p.collisional[b] + p.kinetic[b];
-      ++state_.pressure_bins_count;
-    }
-  }
-  if (diag_.energy) {
-    const auto e = measure_energy(system_);
-    if (state_.shaking_step == 0) state_.initial_energy = e.total();
-    const auto& l = system_.ledger;
-    const double residual =
-        e.total() - state_.initial_energy - l.wall_work - l.body_work + l.dissipated;
-    row.insert(row.end(), {e.kinetic_translational, e.kinetic_rotational, e.potential, e.elastic,
-                           l.wall_work, l.body_work, l.dissipated, residual});
-  }
-  const auto push = system_.take_wall_push();
-  row.insert(row.end(),
-             {push[0], push[1], system_.max_overlap(), static_cast<double>(system_.contacts()),
-              static_cast<double>(system_.lost[0]), static_cast<double>(system_.lost[1])});
-  system_.reset_max_overlap();
+  const bool window = in_window(cycle());
+  for (const auto& d : diagnostics_) d->sample(system_, state_, window, row);
   state_.series.rows.push_back(std::move(row));
   observer_.on_sample(state_.series);
   if (!all_finite(system_.grains()))
@@ -194,7 +146,7 @@ void ShakingRun::run() {
                                  next_multiple(k0, snapshot_steps_),
                                  next_multiple(k0, checkpoint_steps_), next_multiple(k0, 4096)});
     const bool sample_now = k1 % sample_steps_ == 0 || k1 == total_steps_;
-    system_.advance(k1 - k0, {diag_.energy, false}, diag_.pressure && sample_now);
+    system_.advance(k1 - k0, {needs_.energy, false}, needs_.pressure && sample_now);
     state_.shaking_step = k1;
     const std::uint64_t k = k1;
     if (sample_now) sample();

@@ -8,6 +8,7 @@
 #include "dem/dem_system.h"
 #include "dem/diagnostics.h"
 #include "dem/interfacial_pressure.h"
+#include "dem/run_diagnostics.h"
 
 #include <cstdint>
 #include <string>
@@ -69,6 +70,8 @@ public:
   void resume(RunState state);
   /// Step to the end of the run.
   void run();
+  /// Register a further diagnostic (before start or resume): its columns follow the others.
+  void add_diagnostic(std::unique_ptr<RunDiagnostic> d);
 
   const RunState& state() const { return state_; }
   std::uint64_t total_steps() const { return total_steps_; }
@@ -87,6 +90,8 @@ private:
   DemSystem& system_;
   RunParameters run_;
   DiagnosticsParameters diag_;
+  RunDiagnostics diagnostics_;
+  ForceFlags needs_; ///< what the registered diagnostics need at a sample
   RunObserver& observer_;
   RunState state_;
   std::uint64_t total_steps_ = 0, sample_steps_ = 1, snapshot_steps_ = 0, checkpoint_steps_ = 0;

@@ -100,26 +100,37 @@ TEST(Geometry, PeriodicInsertionKeepsGrainsOffTheWalls) {
   EXPECT_LT(sys.max_overlap(), 1e-12); // nothing overlaps, across the seam included
 }
 
+// The file is written here from the paper's description (each section widens linearly from
+// l_w to u_w = l_w + 2 L_s cot(alpha), then steps back), not by the code that builds the
+// regular layout, so the reader and the generator are checked against each other.
 TEST(Geometry, PolylineFileReproducesTheGeneratedChannel) {
   const auto p = paper_channel(45);
   const ChannelGeometry generated(p);
+  const double lw = p.lower_width, ls = p.section_length;
+  const double uw = lw + 2 * ls / std::tan(45.0 * 3.14159265358979323846 / 180.0);
   const std::string path = ::testing::TempDir() + "/walls.txt";
   {
     std::ofstream f(path);
+    f.precision(17);
     f << "# left then right\n";
-    for (auto& q :
-         sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, -1, false))
-      f << "left " << q.first << " " << q.second << "\n";
-    for (auto& q :
-         sawtooth_polyline(p.lower_width, p.upper_width(), p.section_length, 5, 0, 1, false))
-      f << "right " << q.first << " " << q.second << "\n";
+    for (const char* side : {"left", "right"}) {
+      const double sign = std::string(side) == "left" ? -1 : 1;
+      for (int k = 0; k < 5; ++k) // narrow at each section's start, wide at its end
+        f << side << " " << sign * 0.5 * lw << " " << k * ls << "\n"
+          << side << " " << sign * 0.5 * uw << " " << (k + 1) * ls << "\n";
+    }
   }
   auto q = p;
   q.layout = "polyline file";
   q.sidewall_file = path;
   const ChannelGeometry read(q);
-  for (double y = 0.05; y < generated.length(); y += 0.9)
-    EXPECT_NEAR(read.width(y), generated.width(y), 1e-9);
+  // Tolerance: the vertices are written with 17 digits; W is linear between them.
+  for (double y = 0.05; y < generated.length(); y += 0.9) {
+    const double s = y / ls - std::floor(y / ls);
+    EXPECT_NEAR(read.width(y), lw + (uw - lw) * s, 1e-9) << "y = " << y;
+    EXPECT_NEAR(read.width(y), generated.width(y), 1e-9) << "y = " << y;
+  }
+  EXPECT_NEAR(read.area(0, read.length()), generated.area(0, generated.length()), 1e-8);
 }
 
 /// Static grain at (x, y), gravity off: the force after one evaluation.

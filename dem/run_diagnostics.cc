@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+#include "dem/run_diagnostics.h"
+
+#include "dem/interfacial_pressure.h"
+#include "dem/run.h"
+
+#include <cstdio>
+#include <limits>
+
+namespace ratchet::dem {
+
+namespace {
+
+/// sigma_s, the centroids, R_s and ybar_s(psi).
+class Segregation : public RunDiagnostic {
+public:
+  explicit Segregation(std::vector<double> psi) : psi_(std::move(psi)) {}
+  std::vector<std::string> columns(const DemSystem&) const override {
+    std::vector<std::string> c{"sigma_s", "small_centroid", "big_centroid", "R_s"};
+    for (double p : psi_) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "ybar_s_%g", p);
+      c.push_back(buf);
+    }
+    return c;
+  }
+  void start(DemSystem& system, RunState& state) override {
+    state.initial_small_in_last_section =
+        measure_segregation(system.grains(), system.geometry(), {}, 0).small_in_last_section;
+  }
+  void sample(DemSystem& system, RunState& state, bool, std::vector<double>& row) override {
+    const auto s = measure_segregation(system.grains(), system.geometry(), psi_, 0);
+    const double s0 = static_cast<double>(state.initial_small_in_last_section);
+    row.insert(row.end(), {s.sigma, s.small_centroid, s.big_centroid,
+                           s0 > 0 ? 100.0 * s.small_in_last_section / s0
+                                  : std::numeric_limits<double>::quiet_NaN()});
+    row.insert(row.end(), s.scaled_shift.begin(), s.scaled_shift.end());
+  }
+
+private:
+  std::vector<double> psi_;
+};
+
+/// sigma_s^l(z) in layers one d_s high.
+class Layerwise : public RunDiagnostic {
+public:
+  explicit Layerwise(int layers) : layers_(layers) {}
+  std::vector<std::string> columns(const DemSystem&) const override {
+    std::vector<std::string> c;
+    for (int l = 0; l < layers_; ++l) c.push_back("sigma_layer_" + std::to_string(l));
+    return c;
+  }
+  void sample(DemSystem& system, RunState&, bool, std::vector<double>& row) override {
+    const auto s = measure_segregation(system.grains(), system.geometry(), {}, layers_);
+    row.insert(row.end(), s.layer_sigma.begin(), s.layer_sigma.end());
+  }
+
+private:
+  int layers_;
+};
+
+/// P', its scaled value, kappa and the section means; the window sums of the bin profile.
+class Pressure : public RunDiagnostic {
+public:
+  explicit Pressure(int bins_per_section) : bins_(bins_per_section) {}
+  std::vector<std::string> columns(const DemSystem& system) const override {
+    std::vector<std::string> c{"pressure_gradient", "scaled_pressure_gradient", "kappa"};
+    for (int s = 0; s < system.geometry().sections(); ++s)
+      c.push_back("pressure_section_" + std::to_string(s));
+    return c;
+  }
+  ForceFlags needs() const override { return {false, true}; }
+  void sample(DemSystem& system, RunState& state, bool in_window,
+              std::vector<double>& row) override {
+    const auto p = measure_interfacial_pressure(system, system.interface_contacts(), bins_);
+    row.insert(row.end(), {p.gradient, p.scaled_gradient, p.kappa});
+    row.insert(row.end(), p.section_mean.begin(), p.section_mean.end());
+    if (in_window && state.shaking_step > 0) {
+      state.pressure_bins_sum.resize(p.bin_y.size(), 0.0);
+      for (std::size_t b = 0; b < p.bin_y.size(); ++b)
+        state.pressure_bins_sum[b] += p.collisional[b] + p.kinetic[b];
+      ++state.pressure_bins_count;
+    }
+  }
+
+private:
+  int bins_;
+};
+
+/// Lab-frame energies, the cumulative flows and the balance residual.
+class Energy : public RunDiagnostic {
+public:
+  std::vector<std::string> columns(const DemSystem&) const override {
+    return {"kinetic_translational",
+            "kinetic_rotational",
+            "potential",
+            "elastic",
+            "wall_work",
+            "body_work",
+            "dissipated",
+            "energy_balance_residual"};
+  }
+  ForceFlags needs() const override { return {true, false}; }
+  void sample(DemSystem& system, RunState& state, bool, std::vector<double>& row) override {
+    const auto e = measure_energy(system);
+    if (state.shaking_step == 0) state.initial_energy = e.total();
+    const auto& l = system.ledger;
+    const double residual =
+        e.total() - state.initial_energy - l.wall_work - l.body_work + l.dissipated;
+    row.insert(row.end(), {e.kinetic_translational, e.kinetic_rotational, e.potential, e.elastic,
+                           l.wall_work, l.body_work, l.dissipated, residual});
+  }
+};
+
+/// The wall push of the closures, the largest overlap and the contacts since the last sample,
+/// and the grains lost so far. Reading them resets the running sums.
+class Health : public RunDiagnostic {
+public:
+  std::vector<std::string> columns(const DemSystem&) const override {
+    return {"wall_push_small", "wall_push_big", "max_overlap",
+            "contacts",        "lost_small",    "lost_big"};
+  }
+  void start(DemSystem& system, RunState&) override {
+    system.take_wall_push(); // the first row averages nothing: discard the settling sums
+  }
+  void sample(DemSystem& system, RunState&, bool, std::vector<double>& row) override {
+    const auto push = system.take_wall_push();
+    row.insert(row.end(),
+               {push[0], push[1], system.max_overlap(), static_cast<double>(system.contacts()),
+                static_cast<double>(system.lost[0]), static_cast<double>(system.lost[1])});
+    system.reset_max_overlap();
+  }
+};
+
+} // namespace
+
+RunDiagnostics make_diagnostics(const DiagnosticsParameters& p) {
+  RunDiagnostics d;
+  if (p.segregation) d.push_back(std::make_unique<Segregation>(p.shift_percentages));
+  if (p.layerwise) d.push_back(std::make_unique<Layerwise>(p.layers));
+  if (p.pressure) d.push_back(std::make_unique<Pressure>(p.pressure_bins_per_section));
+  if (p.energy) d.push_back(std::make_unique<Energy>());
+  d.push_back(std::make_unique<Health>());
+  return d;
+}
+
+} // namespace ratchet::dem

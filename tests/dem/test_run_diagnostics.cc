@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// The run's diagnostics are plugins: the parameters choose the paper's ones, a registered
+// estimator gets its columns after them and is sampled at every row, and the forces a
+// diagnostic needs are evaluated for it.
+#include "dem/initial_state.h"
+#include "dem/run.h"
+#include "tests/dem/test_support.h"
+
+#include <gtest/gtest.h>
+
+namespace ratchet::dem {
+namespace {
+
+/// Records the time and the elastic energy it is shown; needs the energy sums.
+class Probe : public RunDiagnostic {
+public:
+  std::vector<std::string> columns(const DemSystem&) const override {
+    return {"probe_time", "probe_elastic_energy"};
+  }
+  ForceFlags needs() const override { return {true, false}; }
+  void start(DemSystem&, RunState&) override { ++starts; }
+  void sample(DemSystem& system, RunState&, bool, std::vector<double>& row) override {
+    row.push_back(system.time);
+    row.push_back(system.elastic_energy());
+  }
+  int starts = 0;
+};
+
+TEST(RunDiagnostics, ParametersChooseThePapersDiagnosticsAndHealthIsAlwaysThere) {
+  DiagnosticsParameters p;
+  p.segregation = false, p.layerwise = false, p.pressure = false, p.energy = false;
+  EXPECT_EQ(make_diagnostics(p).size(), 1u); // health
+  p.segregation = p.layerwise = p.pressure = p.energy = true;
+  EXPECT_EQ(make_diagnostics(p).size(), 5u);
+}
+
+TEST(RunDiagnostics, ARegisteredEstimatorIsSampledAtEveryRow) {
+  testing::Scene s;
+  s.channel.sections = 1;
+  s.species.small_count = 80, s.species.big_count = 30;
+  s.integration.threads = 1;
+  s.build();
+  InitialStateParameters initial;
+  initial.settle_max_time = 10;
+  insert_random(*s.system, s.species, initial);
+  s.system->prepare();
+  settle(*s.system, initial);
+  RunParameters run;
+  run.cycles = 0.01, run.snapshot_interval = 0, run.checkpoint_interval = 0;
+  run.progress_interval = 1e9;
+  DiagnosticsParameters diag;
+  diag.samples_per_cycle = 400;
+  diag.energy = false; // only the probe asks for the energy sums
+  RunObserver none;
+  ShakingRun shaking(*s.system, run, diag, none);
+  auto probe = std::make_unique<Probe>();
+  Probe& seen = *probe;
+  shaking.add_diagnostic(std::move(probe));
+  shaking.start();
+  shaking.run();
+  EXPECT_EQ(seen.starts, 1);
+  const TimeSeries& series = shaking.state().series;
+  const int t = series.column("probe_time"), n = series.column("probe_elastic_energy");
+  ASSERT_EQ(t, static_cast<int>(series.columns.size()) - 2) << "the probe's columns come last";
+  ASSERT_EQ(n, t + 1);
+  ASSERT_GE(series.rows.size(), 4u); // 0.01 cycles at 400 a cycle: the start row and 4 samples
+  for (const auto& row : series.rows) {
+    ASSERT_EQ(row.size(), series.columns.size());
+    EXPECT_EQ(row[t], row[series.column("time")]);
+    // A bed at rest on the base has compressed contacts: 1/2 k delta^2 > 0 is summed only
+    // when some diagnostic asks for the energy sums, here the probe alone.
+    ASSERT_GT(row[series.column("contacts")], 0);
+    EXPECT_GT(row[n], 0);
+  }
+}
+
+} // namespace
+} // namespace ratchet::dem
