@@ -88,7 +88,7 @@ DemResult DemRun::summarise() const {
 
   const auto& series = r.series;
   r.window = {diag.average_from_cycle,
-              diag.average_to_cycle < 0 ? case_.run.cycles : diag.average_to_cycle};
+              diag.average_to_cycle < 0 ? r.cycles : diag.average_to_cycle}; // cycles run
   for (std::size_t k = 2; k < series.columns.size(); ++k) {
     const auto& name = series.columns[k];
     r.final_values.emplace_back(name, series.rows.empty() ? std::numeric_limits<double>::quiet_NaN()

@@ -81,7 +81,10 @@ void ShakingRun::add_diagnostic(std::unique_ptr<RunDiagnostic> d) {
 }
 
 bool ShakingRun::in_window(double cycle) const {
-  const double to = diag_.average_to_cycle < 0 ? run_.cycles : diag_.average_to_cycle;
+  // < 0: to the end of the run, which lies within half a step of run/cycles (a whole number of
+  // steps), possibly after it: the last sample belongs to the window.
+  const double to =
+      diag_.average_to_cycle < 0 ? std::numeric_limits<double>::infinity() : diag_.average_to_cycle;
   return cycle >= diag_.average_from_cycle - 1e-9 && cycle <= to + 1e-9;
 }
 
