@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The fast subset of the stress grid (the full grid: tests/stress/continuum_stress.py and
-// docs/continuum.md): hard cases must finish with the invariants intact or stop with a clear
-// message; never NaN, never a negative thickness, never silent garbage.
+// docs/continuum.md): each hard case finishes with the invariants intact; never NaN, never a
+// negative thickness, never silent garbage. A stop, even with a clear message, fails a case:
+// each of these finishes, and must not start to stop unnoticed.
 #include "continuum/time_integration.h"
 #include "continuum/two_layer_model.h"
 
@@ -27,7 +28,8 @@ struct StressCase {
   double rtol = 1e-6;
 };
 
-/// Runs the case; returns "" when it finished with every invariant intact, else the reason.
+/// Runs the case; returns "" when it finished with every invariant intact, else the reason
+/// ("stopped: ..." for a clear stop of the integrator).
 std::string run(const StressCase& s, IntegrationReport* out = nullptr) {
   ClosureValues c;
   c.wall_force_small = s.push * kH0 / kLength, c.wall_force_big = 2 * c.wall_force_small;
@@ -49,8 +51,7 @@ std::string run(const StressCase& s, IntegrationReport* out = nullptr) {
     report = integrate(model, h, time);
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    // A stop is acceptable only with a clear message from the integrator.
-    return what.rfind("continuum:", 0) == 0 ? "" : "unclear failure: " + what;
+    return (what.rfind("continuum:", 0) == 0 ? "stopped: " : "unclear failure: ") + what;
   }
   for (double v : h)
     if (!std::isfinite(v)) return "non-finite thickness";
