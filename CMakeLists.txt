@@ -27,6 +27,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 set(HDF5_PREFER_PARALLEL TRUE) # the openmpi flavour deal.II links; never mix in the serial one
 find_package(HDF5 REQUIRED COMPONENTS C)
+# CRC-32 of checkpoints (zlib is already a dependency of HDF5).
+find_package(ZLIB REQUIRED)
 if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "Ratchet needs the MPI build of HDF5 (libhdf5-openmpi-dev), as deal.II")
 endif()

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace ratchet {
@@ -47,9 +48,17 @@ void DemRun::prepare() {
     settled_ =
         dem::settle(system, initial, [this](double t, double ke) { hooks_.on_settling(t, ke); });
     settle_seconds_ = wall_now() - t0;
+    note_settling();
   }
   fill_ = dem::fill_height(system.grains(), geometry_);
   run_->start();
+  preparation_seconds_ = wall_now() - started_;
+  dem::Preparation p;
+  p.settled = settled_.has_value();
+  if (settled_) p.settle = *settled_;
+  p.fill = *fill_;
+  p.seconds = preparation_seconds_, p.settle_seconds = settle_seconds_;
+  run_->set_preparation(p);
   hooks_.on_snapshot(system, 0);
   if (case_.run.checkpoint_interval > 0) {
     system.rebuild(); // as at every checkpoint: a resumed run starts from this list and order
@@ -57,10 +66,29 @@ void DemRun::prepare() {
   }
 }
 
-void DemRun::resume(const std::function<dem::RunState(dem::DemSystem&)>& restore) {
-  run_->resume(restore(*system_));
+void DemRun::resume(dem::Checkpoint checkpoint) {
+  dem::RunState state = dem::restore_checkpoint(std::move(checkpoint), *system_);
+  const dem::Preparation& p = state.preparation;
+  if (p.settled) settled_ = p.settle;
+  note_settling();
+  fill_ = p.fill;
+  settle_seconds_ = p.settle_seconds, preparation_seconds_ = p.seconds;
+  resumed_shaking_seconds_ = state.wall_seconds;
+  run_->resume(std::move(state));
   system_->rebuild();
   resumed_ = true;
+}
+
+void DemRun::note_settling() {
+  if (!settled_ || settled_->converged) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "settling stopped at initial state/settle max time = %g with kinetic energy per "
+                "grain %.3g, above initial state/settle kinetic energy = %.3g: the bed may still "
+                "move when shaking starts",
+                case_.initial.settle_max_time, settled_->kinetic_energy_per_grain,
+                case_.initial.settle_energy);
+  warnings_.push_back(text);
 }
 
 DemResult DemRun::shake() {
@@ -93,8 +121,11 @@ DemResult DemRun::summarise() const {
     const auto& name = series.columns[k];
     r.final_values.emplace_back(name, series.rows.empty() ? std::numeric_limits<double>::quiet_NaN()
                                                           : series.rows.back()[k]);
-    r.window_means.emplace_back(name,
-                                series.window_mean(name, r.window.from_cycle, r.window.to_cycle));
+    // kappa = A omega^2 / P' per sample: its mean is dominated by the samples where P' is
+    // near 0; the meaningful window value is kappa_of_mean_gradient.
+    if (name != "kappa")
+      r.window_means.emplace_back(name,
+                                  series.window_mean(name, r.window.from_cycle, r.window.to_cycle));
   }
   if (diag.pressure) {
     const double mean_gradient =
@@ -124,7 +155,11 @@ DemResult DemRun::summarise() const {
   for (const auto& row : series.rows)
     r.health.max_overlap_over_diameter = std::max(r.health.max_overlap_over_diameter, row[mo]);
   r.health.lost_small = system.lost[dem::small], r.health.lost_big = system.lost[dem::big];
-  r.seconds.total = wall_now() - started_;
+  r.stopped_by_loss = run.stopped_by_loss();
+  r.warnings = warnings_;
+  // A resumed run adds the earlier parts: preparation and shaking before the checkpoint.
+  const double here = wall_now() - started_;
+  r.seconds.total = resumed_ ? preparation_seconds_ + resumed_shaking_seconds_ + here : here;
   r.seconds.settling = settle_seconds_;
   r.seconds.shaking = run.run_wall_seconds();
   r.seconds.stages = system.stage_times();

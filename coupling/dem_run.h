@@ -6,6 +6,7 @@
 // DemResult.
 
 #include "coupling/dem_case.h"
+#include "dem/checkpoint.h"
 #include "dem/dem_system.h"
 #include "dem/initial_state.h"
 #include "dem/run.h"
@@ -52,8 +53,10 @@ struct DemResult {
   double dt = 0, collision_time = 0, cycles = 0, frequency_rpm = 0, omega = 0, gamma = 0;
   int threads = 1;
   bool resumed = false;
+  bool stopped_by_loss = false;             ///< grains left the channel: the run stopped there
+  std::vector<std::string> warnings;        ///< for stderr and the summary (settling not converged)
   std::optional<dem::SettleResult> settled; ///< empty when the bed was not settled here
-  std::optional<dem::FillHeight> fill;      ///< empty for a resumed run
+  std::optional<dem::FillHeight> fill;
   dem::TimeSeries series;
   Window window;
   std::vector<std::pair<std::string, double>> final_values, window_means; ///< per column
@@ -76,8 +79,8 @@ public:
 
   /// Insert or read the bed, settle it (if asked), measure the fill height, start shaking.
   void prepare();
-  /// Continue from a checkpointed state instead: `restore` reads it into the system.
-  void resume(const std::function<dem::RunState(dem::DemSystem&)>& restore);
+  /// Continue from a checkpoint instead (read and checked by dem::read_checkpoint).
+  void resume(dem::Checkpoint checkpoint);
   /// Shake to the end of the run.
   DemResult shake();
 
@@ -85,9 +88,12 @@ public:
   const std::optional<dem::SettleResult>& settled() const { return settled_; }
   const std::optional<dem::FillHeight>& fill() const { return fill_; }
   const dem::ShakingRun& shaking() const { return *run_; }
+  /// What the user should know about the bed (settling not converged), also in DemResult.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
 private:
   DemResult summarise() const;
+  void note_settling();
 
   DemCase case_;
   DemRunHooks& hooks_;
@@ -98,6 +104,8 @@ private:
   std::optional<dem::FillHeight> fill_;
   bool resumed_ = false;
   double started_ = 0, settle_seconds_ = 0;
+  double preparation_seconds_ = 0, resumed_shaking_seconds_ = 0;
+  std::vector<std::string> warnings_;
 };
 
 /// Prepare and shake one case with no output at all: a loop of runs in one process.

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# The DEM core: plain C++ with OpenMP, no deal.II, no HDF5. One file per pipeline stage.
+# The DEM core: plain C++ with OpenMP (and zlib for checkpoint checksums), no deal.II, no HDF5. One file per pipeline stage.
 set(dem_sources
   broad_search.cc
   channel_geometry.cc
@@ -20,7 +20,7 @@ set(dem_sources
 )
 function(add_dem_library name native)
   add_library(${name} ${dem_sources})
-  target_link_libraries(${name} PUBLIC ratchet_base OpenMP::OpenMP_CXX)
+  target_link_libraries(${name} PUBLIC ratchet_base OpenMP::OpenMP_CXX PRIVATE ZLIB::ZLIB)
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3 -fno-math-errno>)
   if(native)
     target_compile_options(${name} PRIVATE -march=native)

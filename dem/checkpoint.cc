@@ -3,78 +3,135 @@
 
 #include "coupling/base/atomic_file.h"
 
-#include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <zlib.h>
 
 namespace ratchet::dem {
 
 namespace {
-constexpr char kMagic[] = "RATCHET-CHECKPOINT-1";
+// Header: magic, payload length (uint64), CRC-32 of the payload (uint32); then the payload.
+constexpr char kMagic[] = "RATCHET-CHECKPOINT-2";
+constexpr std::size_t kMagicSize = sizeof kMagic - 1;
+constexpr std::size_t kHeaderSize = kMagicSize + 8 + 4;
+
+std::uint32_t crc32_of(const char* data, std::size_t n) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  while (n > 0) { // zlib takes uInt lengths
+    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk, n -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
 
 class Writer {
 public:
   template <class T> void put(const T& v) {
-    out_.write(reinterpret_cast<const char*>(&v), sizeof v);
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   template <class T> void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
-    out_.write(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+    out_.append(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
   }
   void put(const std::string& s) {
     put<std::uint64_t>(s.size());
-    out_.write(s.data(), s.size());
+    out_.append(s);
   }
-  std::string str() const { return out_.str(); }
+  const std::string& bytes() const { return out_; }
 
 private:
-  std::ostringstream out_;
+  std::string out_;
 };
 
+/// Reads the payload with every length checked against what is left of it.
 class Reader {
 public:
-  explicit Reader(std::string bytes) : in_(std::move(bytes)) {}
+  Reader(const std::string& bytes, std::size_t from, std::string path)
+      : in_(bytes), pos_(from), path_(std::move(path)) {}
   template <class T> void get(T& v) { read(&v, sizeof v); }
   template <class T> void get(std::vector<T>& v) {
-    std::uint64_t n;
-    get(n);
-    if (n > (1ull << 34)) throw std::runtime_error("checkpoint: corrupt length");
+    const std::uint64_t n = length(sizeof(T));
     v.resize(n);
     read(v.data(), sizeof(T) * n);
   }
   void get(std::string& s) {
-    std::uint64_t n;
-    get(n);
-    if (n > (1ull << 20)) throw std::runtime_error("checkpoint: corrupt length");
+    const std::uint64_t n = length(1);
     s.resize(n);
     read(s.data(), n);
+  }
+  /// A count of items of `size` bytes each that must still fit in the payload.
+  std::uint64_t length(std::size_t size) {
+    std::uint64_t n;
+    get(n);
+    if (n > (in_.size() - pos_) / std::max<std::size_t>(1, size))
+      fail("a length field (" + std::to_string(n) + ") exceeds the file");
+    return n;
+  }
+  bool at_end() const { return pos_ == in_.size(); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("checkpoint " + path_ + " is corrupt: " + what);
   }
 
 private:
   void read(void* p, std::size_t n) {
-    if (pos_ + n > in_.size()) throw std::runtime_error("checkpoint: file is truncated");
-    std::memcpy(p, in_.data() + pos_, n);
+    if (n > in_.size() - pos_) fail("it ends early");
+    if (n > 0) std::memcpy(p, in_.data() + pos_, n);
     pos_ += n;
   }
-  std::string in_;
-  std::size_t pos_ = 0;
+  const std::string& in_;
+  std::size_t pos_;
+  std::string path_;
 };
+
+template <class Store, class F> void for_each_vector(Store& g, F f) {
+  for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
+                  &g.tx, &g.ty, &g.tz})
+    f(*v);
+}
+
+/// What the checksum cannot tell: a payload written by a broken run, or by another build.
+void check_values(const Checkpoint& c, const Reader& r) {
+  const GrainStore& g = c.grains;
+  const std::size_t n = g.x.size();
+  bool same_length = g.species.size() == n && g.id.size() == n;
+  bool finite = std::isfinite(c.time) && std::isfinite(c.drive_start) && std::isfinite(c.dt);
+  for_each_vector(g, [&](const std::vector<double>& v) {
+    same_length = same_length && v.size() == n;
+    finite = finite && std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  });
+  if (!same_length) r.fail("the grain arrays differ in length");
+  if (!finite) r.fail("a non-finite time, position, velocity or force");
+  if (!(c.dt > 0)) r.fail("time step " + std::to_string(c.dt));
+  for (auto s : g.species)
+    if (s != small && s != big) r.fail("species byte " + std::to_string(int(s)));
+  std::vector<std::uint32_t> ids = g.id;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) r.fail("two grains share an id");
+  const auto& series = c.run.series;
+  for (const auto& row : series.rows)
+    if (row.size() != series.columns.size()) r.fail("a time-series row has the wrong length");
+}
 } // namespace
 
-void write_checkpoint(const std::string& path, const DemSystem& s, const RunState& st) {
+void write_checkpoint(const std::string& path, const DemSystem& s, const RunState& st,
+                      const std::string& physics) {
   Writer w;
-  w.put(std::string(kMagic));
+  w.put(physics);
   w.put(s.time), w.put(s.steps), w.put(s.drive_start), w.put(s.drive.on), w.put(s.dt());
   w.put(s.lost[0]), w.put(s.lost[1]);
   w.put(s.ledger.dissipated), w.put(s.ledger.wall_work), w.put(s.ledger.body_work);
   w.put(s.max_overlap()); // running health maximum since the last sample
   w.put(s.wall_push_state());
+  w.put(s.stage_times()), w.put<std::uint64_t>(s.neighbours().builds);
   const GrainStore& g = s.grains();
-  for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
-                  &g.tx, &g.ty, &g.tz})
-    w.put(*v);
+  for_each_vector(g, [&](const std::vector<double>& v) { w.put(v); });
   w.put(g.species), w.put(g.id);
   w.put(st.shaking_step), w.put(st.initial_small_in_last_section), w.put(st.initial_energy);
   w.put(st.snapshots_written), w.put(st.wall_seconds);
@@ -83,56 +140,91 @@ void write_checkpoint(const std::string& path, const DemSystem& s, const RunStat
   w.put<std::uint64_t>(st.series.rows.size());
   for (auto& r : st.series.rows) w.put(r);
   w.put(st.pressure_bins_sum), w.put(st.pressure_bins_count);
-  write_file_atomically(path, w.str());
+  const Preparation& p = st.preparation;
+  w.put(p.settled), w.put(p.settle.time), w.put(p.settle.kinetic_energy_per_grain);
+  w.put(p.settle.converged), w.put(p.fill.highest_top), w.put(p.fill.mean_column);
+  w.put(p.seconds), w.put(p.settle_seconds);
+
+  const std::string& payload = w.bytes();
+  std::string file(kMagic, kMagicSize);
+  const std::uint64_t size = payload.size();
+  const std::uint32_t crc = crc32_of(payload.data(), payload.size());
+  file.append(reinterpret_cast<const char*>(&size), sizeof size);
+  file.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+  file += payload;
+  write_file_atomically(path, file);
 }
 
-RunState read_checkpoint(const std::string& path, DemSystem& s) {
+Checkpoint read_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("checkpoint " + path + " cannot be opened");
-  std::stringstream buf;
+  std::ostringstream buf;
   buf << in.rdbuf();
-  Reader r(buf.str());
-  std::string magic;
-  r.get(magic);
-  if (magic != kMagic) throw std::runtime_error(path + " is not a Ratchet checkpoint");
-  double dt;
-  r.get(s.time), r.get(s.steps), r.get(s.drive_start), r.get(s.drive.on), r.get(dt);
-  if (dt != s.dt())
-    throw std::runtime_error("checkpoint " + path + " was written with another time step");
-  r.get(s.lost[0]), r.get(s.lost[1]);
-  r.get(s.ledger.dissipated), r.get(s.ledger.wall_work), r.get(s.ledger.body_work);
-  double max_overlap;
-  r.get(max_overlap);
-  s.restore_max_overlap(max_overlap);
-  std::vector<double> push;
-  r.get(push);
-  s.restore_wall_push_state(push);
-  GrainStore g;
-  for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.fx, &g.fy, &g.fz,
-                  &g.tx, &g.ty, &g.tz})
-    r.get(*v);
-  r.get(g.species), r.get(g.id);
-  // Radii and masses follow from the species and the (same) parameters.
-  const SpeciesParameters& sp = s.species();
-  for (auto sps : g.species) {
-    g.radius.push_back(0.5 * sp.diameter(sps));
-    g.mass.push_back(sp.mass(sps));
-    g.inv_mass.push_back(1.0 / sp.mass(sps));
-    g.inv_inertia.push_back(1.0 / sp.inertia(sps));
-  }
-  s.grains() = std::move(g);
-  RunState st;
+  const std::string bytes = buf.str();
+  if (bytes.size() < kHeaderSize || bytes.compare(0, kMagicSize, kMagic) != 0)
+    throw std::runtime_error(path + " is not a Ratchet checkpoint (or one of an older version)");
+  std::uint64_t size;
+  std::uint32_t crc;
+  std::memcpy(&size, bytes.data() + kMagicSize, sizeof size);
+  std::memcpy(&crc, bytes.data() + kMagicSize + sizeof size, sizeof crc);
+  if (size != bytes.size() - kHeaderSize)
+    throw std::runtime_error("checkpoint " + path + " is truncated or extended: " +
+                             std::to_string(bytes.size() - kHeaderSize) + " bytes, written " +
+                             std::to_string(size));
+  if (crc32_of(bytes.data() + kHeaderSize, size) != crc)
+    throw std::runtime_error("checkpoint " + path +
+                             " is corrupt: its checksum does not match its contents");
+
+  Reader r(bytes, kHeaderSize, path);
+  Checkpoint c;
+  r.get(c.physics);
+  r.get(c.time), r.get(c.steps), r.get(c.drive_start), r.get(c.drive_on), r.get(c.dt);
+  r.get(c.lost[0]), r.get(c.lost[1]);
+  r.get(c.ledger.dissipated), r.get(c.ledger.wall_work), r.get(c.ledger.body_work);
+  r.get(c.max_overlap);
+  r.get(c.wall_push);
+  r.get(c.stage_seconds), r.get(c.list_builds);
+  for_each_vector(c.grains, [&](std::vector<double>& v) { r.get(v); });
+  r.get(c.grains.species), r.get(c.grains.id);
+  RunState& st = c.run;
   r.get(st.shaking_step), r.get(st.initial_small_in_last_section), r.get(st.initial_energy);
   r.get(st.snapshots_written), r.get(st.wall_seconds);
-  std::uint64_t nc, nr;
-  r.get(nc);
-  st.series.columns.resize(nc);
-  for (auto& c : st.series.columns) r.get(c);
-  r.get(nr);
-  st.series.rows.resize(nr);
+  st.series.columns.resize(r.length(8));
+  for (auto& col : st.series.columns) r.get(col);
+  st.series.rows.resize(r.length(8));
   for (auto& row : st.series.rows) r.get(row);
   r.get(st.pressure_bins_sum), r.get(st.pressure_bins_count);
-  return st;
+  Preparation& p = st.preparation;
+  r.get(p.settled), r.get(p.settle.time), r.get(p.settle.kinetic_energy_per_grain);
+  r.get(p.settle.converged), r.get(p.fill.highest_top), r.get(p.fill.mean_column);
+  r.get(p.seconds), r.get(p.settle_seconds);
+  if (!r.at_end()) r.fail("bytes after the end of its contents");
+  check_values(c, r);
+  return c;
+}
+
+RunState restore_checkpoint(Checkpoint c, DemSystem& s) {
+  if (c.dt != s.dt())
+    throw std::runtime_error("the checkpoint was written with time step " + std::to_string(c.dt) +
+                             ", this run has " + std::to_string(s.dt()));
+  s.time = c.time, s.steps = c.steps, s.drive_start = c.drive_start, s.drive.on = c.drive_on;
+  s.lost = c.lost;
+  s.ledger = c.ledger;
+  s.restore_max_overlap(c.max_overlap);
+  s.restore_wall_push_state(c.wall_push);
+  s.restore_bookkeeping(c.stage_seconds, c.list_builds);
+  GrainStore& g = c.grains;
+  // Radii and masses follow from the species and the (same) parameters.
+  const SpeciesParameters& sp = s.species();
+  g.radius.clear(), g.mass.clear(), g.inv_mass.clear(), g.inv_inertia.clear();
+  for (auto species : g.species) {
+    g.radius.push_back(0.5 * sp.diameter(species));
+    g.mass.push_back(sp.mass(species));
+    g.inv_mass.push_back(1.0 / sp.mass(species));
+    g.inv_inertia.push_back(1.0 / sp.inertia(species));
+  }
+  s.grains() = std::move(g);
+  return std::move(c.run);
 }
 
 } // namespace ratchet::dem

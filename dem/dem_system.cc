@@ -206,6 +206,13 @@ DemSystem::DemSystem(const SpeciesParameters& species, const ContactParameters& 
 
 void DemSystem::remove_lost_grains() {
   for (std::size_t i = grains_.size(); i-- > 0;) {
+    // A grain with a NaN position is "outside" too, but that is a broken state, not a loss:
+    // it stays, and the caller stops the run once the parallel region is left.
+    if (!std::isfinite(grains_.x[i]) || !std::isfinite(grains_.y[i]) ||
+        !std::isfinite(grains_.z[i])) {
+      nonfinite_grain_ = static_cast<std::int64_t>(grains_.id[i]);
+      continue;
+    }
     const bool outside =
         grains_.z[i] < -grains_.radius[i] || !geometry_.contains(grains_.x[i], grains_.y[i]);
     if (outside) {
@@ -215,9 +222,17 @@ void DemSystem::remove_lost_grains() {
   }
 }
 
+void DemSystem::throw_if_nonfinite() const {
+  if (nonfinite_grain_ >= 0)
+    throw std::runtime_error("non-finite position of grain " + std::to_string(nonfinite_grain_) +
+                             " at t = " + std::to_string(time) +
+                             "; the time step may be too large");
+}
+
 void DemSystem::rebuild() {
 #pragma omp parallel num_threads(threads_)
   rebuild_team();
+  throw_if_nonfinite();
 }
 
 void DemSystem::rebuild_team() {
@@ -310,6 +325,7 @@ void DemSystem::advance(std::uint64_t n, ForceFlags flags, bool pressure_on_last
     ledger.wall_work += p.wall_work;
     ledger.body_work += p.body_work;
   }
+  throw_if_nonfinite();
 }
 
 void DemSystem::force_phase(int t, ForceFlags flags) {
@@ -378,11 +394,21 @@ std::vector<double> DemSystem::wall_push_state() const {
 }
 
 void DemSystem::restore_wall_push_state(const std::vector<double>& r) {
-  if (r.size() != 1 + 2 * scratch_.size())
-    throw std::runtime_error("checkpoint was written with another thread count");
+  if (r.empty() || r.size() % 2 != 1)
+    throw std::runtime_error("checkpoint: wall push state of the wrong size");
   wall_push_steps_ = static_cast<std::uint64_t>(r[0]);
-  for (std::size_t t = 0; t < scratch_.size(); ++t)
-    scratch_[t].wall_push[0] = r[1 + 2 * t], scratch_[t].wall_push[1] = r[2 + 2 * t];
+  for (auto& s : scratch_) s.wall_push[0] = s.wall_push[1] = 0;
+  // Another thread count (--threads on resume): the sums go to thread 0, the same total.
+  const std::size_t written = (r.size() - 1) / 2;
+  for (std::size_t t = 0; t < written; ++t) {
+    auto& target = scratch_[written == scratch_.size() ? t : 0].wall_push;
+    target[0] += r[1 + 2 * t], target[1] += r[2 + 2 * t];
+  }
+}
+
+void DemSystem::restore_bookkeeping(const StageTimes& times, std::size_t list_builds) {
+  times_ = times;
+  nl_.builds = list_builds;
 }
 
 std::array<double, 2> DemSystem::take_wall_push() {

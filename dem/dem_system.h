@@ -102,6 +102,8 @@ public:
   /// Interface contacts recorded in the last force evaluation with flags.pressure.
   std::vector<InterfaceContact> interface_contacts() const;
   const StageTimes& stage_times() const { return times_; }
+  /// Stage times and list builds of the earlier parts of a resumed run.
+  void restore_bookkeeping(const StageTimes& times, std::size_t list_builds);
 
 private:
   void rebuild_team();                            ///< by every thread of a team
@@ -111,6 +113,7 @@ private:
   /// (closing and opening half kicks, and the drift); the GrainStore is updated unless 2.
   FinishResult finish_phase(int thread, double at_time, ForceFlags flags, int kicks);
   void remove_lost_grains();
+  void throw_if_nonfinite() const; ///< after a parallel region: no exception may leave one
 
   SpeciesParameters species_;
   const ChannelGeometry& geometry_;
@@ -122,6 +125,7 @@ private:
   std::vector<ThreadScratch> scratch_;
   std::array<double, 2> axial_force_{{0, 0}};
   std::uint64_t wall_push_steps_ = 0;
+  std::int64_t nonfinite_grain_ = -1; ///< id of a grain found with a NaN position, or -1
   double collision_time_ = 0, dt_ = 0, skin_ = 0;
   int threads_ = 1;
   StageTimes times_;

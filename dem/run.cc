@@ -117,6 +117,12 @@ void ShakingRun::sample() {
   if (!all_finite(system_.grains()))
     throw std::runtime_error("non-finite grain position or velocity at t = " +
                              std::to_string(system_.time) + "; the time step may be too large");
+  // A lost grain invalidates every diagnostic that follows (fewer grains, a leaking wall or a
+  // time step too large): stop here, with the results so far.
+  if (system_.lost[small] + system_.lost[big] > 0 && !stopped_by_loss_) {
+    stopped_by_loss_ = true;
+    observer_.on_grains_lost(system_, cycle());
+  }
 }
 
 std::vector<double> ShakingRun::mean_pressure_bins() const {
@@ -141,7 +147,7 @@ void ShakingRun::run() {
   auto next_multiple = [](std::uint64_t k, std::uint64_t every) {
     return every == 0 ? std::numeric_limits<std::uint64_t>::max() : (k / every + 1) * every;
   };
-  while (state_.shaking_step < total_steps_) {
+  while (state_.shaking_step < total_steps_ && !stopped_by_loss_) {
     // Advance to the next event in one parallel region. Chunk ends depend only on the step
     // count, so a resumed run advances in exactly the same chunks as the uninterrupted one.
     const std::uint64_t k0 = state_.shaking_step;
@@ -153,6 +159,7 @@ void ShakingRun::run() {
     state_.shaking_step = k1;
     const std::uint64_t k = k1;
     if (sample_now) sample();
+    if (stopped_by_loss_) break;
     if (snapshot_steps_ > 0 && k % snapshot_steps_ == 0 && k != total_steps_)
       observer_.on_snapshot(system_, ++state_.snapshots_written);
     if (checkpoint_steps_ > 0 && k % checkpoint_steps_ == 0 && k != total_steps_) {

@@ -7,6 +7,7 @@
 #include "coupling/base/parameter_registry.h"
 #include "dem/dem_system.h"
 #include "dem/diagnostics.h"
+#include "dem/initial_state.h"
 #include "dem/interfacial_pressure.h"
 #include "dem/run_diagnostics.h"
 
@@ -46,6 +47,17 @@ public:
   virtual void on_sample(const TimeSeries&) {}
   virtual void on_snapshot(const DemSystem&, int /*index*/) {}
   virtual void on_checkpoint(const DemSystem&, const class ShakingRun&) {}
+  /// Grains left the channel (seen at a sample): the run stops after this sample.
+  virtual void on_grains_lost(const DemSystem&, double /*cycle*/) {}
+};
+
+/// How the bed was made before shaking, kept for the summary of a resumed run.
+struct Preparation {
+  bool settled = false; ///< whether `settle` holds a settling result
+  SettleResult settle;
+  FillHeight fill;
+  double seconds = 0;        ///< wall seconds from the start of the run to shaking
+  double settle_seconds = 0; ///< of which settling
 };
 
 /// Everything of a run besides the DEM system that a checkpoint must carry.
@@ -58,6 +70,7 @@ struct RunState {
   std::vector<double> pressure_bins_sum; ///< P_t per bin summed over window samples
   std::uint64_t pressure_bins_count = 0;
   double wall_seconds = 0; ///< spent in earlier (killed) parts of the run
+  Preparation preparation;
 };
 
 class ShakingRun {
@@ -68,6 +81,8 @@ public:
   void start();
   /// Continue from a checkpointed state (system and state already restored).
   void resume(RunState state);
+  /// Record how the bed was made (after start, before the first checkpoint).
+  void set_preparation(const Preparation& p) { state_.preparation = p; }
   /// Step to the end of the run.
   void run();
   /// Register a further diagnostic (before start or resume): its columns follow the others.
@@ -80,6 +95,8 @@ public:
   std::vector<double> mean_pressure_bins() const;
   std::vector<double> pressure_bin_centres() const;
   double run_wall_seconds() const; ///< including earlier parts of a resumed run
+  /// Whether the run stopped before run/cycles because grains were lost.
+  bool stopped_by_loss() const { return stopped_by_loss_; }
 
 private:
   void sample();
@@ -96,6 +113,7 @@ private:
   RunState state_;
   std::uint64_t total_steps_ = 0, sample_steps_ = 1, snapshot_steps_ = 0, checkpoint_steps_ = 0;
   double started_wall_ = 0;
+  bool stopped_by_loss_ = false;
 };
 
 } // namespace ratchet::dem

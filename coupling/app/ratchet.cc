@@ -4,6 +4,7 @@
 #include "coupling/jobs/dem_job.h"
 #include "coupling/version.h"
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -32,7 +33,8 @@ const char* kUsage =
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
     "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
-    "                            (dem only)\n"
+    "                            (dem only; --set may change only run/cycles, run/progress\n"
+    "                            interval and integration/threads)\n"
     "  --force                   write into an existing, non-empty output folder\n"
     "  --quiet                   no progress lines\n"
     "  --validate                check the case and exit (0 valid, 2 not)\n"
@@ -40,18 +42,23 @@ const char* kUsage =
     "  --help, -h                this text\n"
     "  --version                 the version\n"
     "\n"
-    "Exit codes: 0 success, 1 runtime or numerical failure, 2 usage or parameter error,\n"
-    "3 run finished with a broken invariant (see its summary.json; status vocabulary in\n"
-    "docs/summary-json.md).\n";
+    "Exit codes: 0 success, 1 runtime, numerical or write failure, 2 usage or parameter error\n"
+    "(nothing written), 3 run finished with a broken invariant, 4 grains left the channel (the\n"
+    "run stopped there; see its summary.json; status vocabulary in docs/summary-json.md).\n";
 
 int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "ratchet: %s\n(see ratchet --help)\n", msg.c_str());
+  std::fprintf(stderr, "ratchet: %s (see ratchet --help)\n", ratchet::printable_line(msg).c_str());
   return 2;
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
+  // Progress lines reach a log file as they happen, not in 4 kB blocks.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, which the run reports and
+  // survives with its last checkpoint, instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) return usage_error("no command given");
   const std::string command = argv[1];
   if (command == "--help" || command == "-h" || command == "help") {
@@ -114,12 +121,13 @@ int main(int argc, char** argv) {
     if (o.resume && !job->resumable()) return usage_error("--resume is for 'dem' runs only");
     return ratchet::run_job(*job, o);
   } catch (const ratchet::ParameterError& e) {
-    std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
+    std::fprintf(stderr, "ratchet: parameter error: %s\n",
+                 ratchet::printable_line(e.what()).c_str());
     return 2;
   } catch (const std::invalid_argument& e) {
     return usage_error(e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratchet: error: %s\n", e.what());
+    std::fprintf(stderr, "ratchet: error: %s\n", ratchet::printable_line(e.what()).c_str());
     return 1;
   }
 }

@@ -13,6 +13,10 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// `message` as one printable line for a terminal: control bytes, line breaks and bytes that
+/// are not UTF-8 become \xNN, and it is cut to `max_length` bytes.
+std::string printable_line(const std::string& message, std::size_t max_length = 600);
+
 /// A number as written in parameter files and their error messages (12 significant digits).
 std::string format_number(double v);
 

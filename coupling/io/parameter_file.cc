@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/io/parameter_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -26,6 +29,37 @@ bool parse_double(const std::string& text, double& out) {
   errno = 0;
   out = std::strtod(t.c_str(), &end);
   return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
+}
+
+/// Empty if `text` is printable UTF-8 (tabs and line ends allowed), else where it is not.
+std::string first_non_text(const std::string& text) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t extra = 0;
+    if (c == '\n') ++line;
+    if (c < 0x80) {
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') extra = std::string::npos;
+      if (c == 0x7f) extra = std::string::npos;
+    } else if ((c & 0xE0) == 0xC0 && c >= 0xC2)
+      extra = 1;
+    else if ((c & 0xF0) == 0xE0)
+      extra = 2;
+    else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
+      extra = 3;
+    else
+      extra = std::string::npos;
+    for (std::size_t k = 1; extra != std::string::npos && k <= extra; ++k)
+      if (i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80)
+        extra = std::string::npos;
+    if (extra == std::string::npos) {
+      char where[64];
+      std::snprintf(where, sizeof where, "byte 0x%02X on line %d", c, line);
+      return where;
+    }
+    i += 1 + extra;
+  }
+  return "";
 }
 
 std::string range_text(double min, double max) {
@@ -55,6 +89,17 @@ void ParameterFile::declare(const std::string& name, const std::string& default_
                             std::function<void(const std::string&)> convert) {
   prm_.declare_entry(name, default_value, dealii::Patterns::Anything(), doc);
   prm_.add_action(name, convert);
+  declared_.emplace_back(section_, name);
+}
+
+std::vector<std::pair<std::string, std::string>> ParameterFile::values() const {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (const auto& [section, name] : declared_) {
+    std::string path;
+    for (const auto& s : section) path += s + "/";
+    v.emplace_back(path + name, trim(prm_.get(section, name)));
+  }
+  return v;
 }
 
 void ParameterFile::add(const std::string& name, double& value, const std::string& unit, double min,
@@ -175,10 +220,20 @@ void ParameterFile::rethrow_dealii(const std::exception& e, const std::string& w
 }
 
 void ParameterFile::parse_file(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ParameterError("parameter file '" + path + "' is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ParameterError("parameter file '" + path + "' cannot be opened");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  std::string text = bytes.str();
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3); // a UTF-8 byte-order mark
+  if (const std::string bad = first_non_text(text); !bad.empty())
+    throw ParameterError("parameter file '" + path + "' is not a text file (" + bad + ")");
   try {
-    prm_.parse_input(in, path, "", false);
+    std::istringstream stream(text);
+    prm_.parse_input(stream, path, "", false);
   } catch (const ParameterError& e) {
     throw ParameterError(std::string(e.what()) + " (in " + path + ")");
   } catch (const std::exception& e) {
@@ -191,10 +246,20 @@ void ParameterFile::apply_override(const std::string& assignment) {
   if (eq == std::string::npos)
     throw ParameterError("--set '" + assignment + "' is not of the form section/name=value");
   const std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
+  // One assignment a --set: a line break would smuggle a second one into the parameter text.
+  if (assignment.find_first_of("\n\r") != std::string::npos)
+    throw ParameterError("--set '" + key +
+                         "': the value holds a line break (one assignment, "
+                         "section/name=value, a --set)");
   std::vector<std::string> parts;
   std::stringstream ss(key);
   std::string p;
   while (std::getline(ss, p, '/')) parts.push_back(trim(p));
+  if (parts.size() < 2 || key.back() == '/' ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& x) { return x.empty(); }))
+    throw ParameterError("--set '" + assignment + "': '" + key +
+                         "' is not a parameter path of the form section/name (see ratchet "
+                         "parameters)");
   // A one-line parameter file does the lookup, so unknown names fail the same way as in files.
   std::string text;
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) text += "subsection " + parts[k] + "\n";

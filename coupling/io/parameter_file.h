@@ -10,6 +10,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ratchet::io {
@@ -38,6 +39,8 @@ public:
   void apply_override(const std::string& assignment);
   /// The full parameter file with documentation, current values and defaults.
   std::string print() const;
+  /// Every parameter's current value as ("section/name", text), in declaration order.
+  std::vector<std::pair<std::string, std::string>> values() const;
 
 private:
   void declare(const std::string& name, const std::string& default_value, const std::string& doc,
@@ -47,6 +50,7 @@ private:
 
   dealii::ParameterHandler prm_;
   std::vector<std::string> section_;
+  std::vector<std::pair<std::vector<std::string>, std::string>> declared_; ///< (section, name)
 };
 
 } // namespace ratchet::io

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/jobs/dem_job.h"
 
+#include "coupling/base/units.h"
 #include "coupling/jobs/dem_report.h"
 #include "coupling/version.h"
 #include "dem/checkpoint.h"
 
 #include <cstdio>
+#include <map>
+#include <sstream>
 
 namespace ratchet {
 
@@ -21,8 +24,66 @@ std::string DemJob::prepare(const std::string& /*case_dir*/) {
   return text;
 }
 
+std::vector<std::string> DemJob::resume_changeable() const {
+  // Changing these continues the same physics: a longer run, other progress lines, another
+  // thread count (the continuation is then not bit-identical to an uninterrupted run).
+  return {"run/cycles", "run/progress interval", "integration/threads"};
+}
+
+namespace {
+/// "section/name = value" lines as name -> value.
+std::map<std::string, std::string> by_name(const std::string& definition) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(definition);
+  for (std::string line; std::getline(in, line);)
+    if (const auto eq = line.find(" = "); eq != std::string::npos)
+      m[line.substr(0, eq)] = line.substr(eq + 3);
+  return m;
+}
+
+/// The first parameters where two definitions differ, as "name was A, now B".
+std::string differences(const std::string& was, const std::string& now) {
+  const auto a = by_name(was), b = by_name(now);
+  std::string out;
+  int shown = 0;
+  auto note = [&](const std::string& name, const std::string& x, const std::string& y) {
+    if (shown++ < 3) out += (out.empty() ? "" : "; ") + name + " was " + x + ", now " + y;
+  };
+  for (const auto& [name, value] : a) {
+    const auto it = b.find(name);
+    if (it == b.end())
+      note(name, value, "absent");
+    else if (it->second != value)
+      note(name, value, it->second);
+  }
+  for (const auto& [name, value] : b)
+    if (!a.count(name)) note(name, "absent", value);
+  return out.empty() ? "they differ in order" : out;
+}
+} // namespace
+
+void DemJob::check_resume(const std::filesystem::path& dir) {
+  const std::string path = (dir / "checkpoint.bin").string();
+  try {
+    checkpoint_ = dem::read_checkpoint(path);
+  } catch (const std::runtime_error& e) {
+    throw ParameterError(std::string(e.what()) + " (cannot resume; start the run again with " +
+                         "--force)");
+  }
+  if (checkpoint_->physics != definition())
+    throw ParameterError("checkpoint " + path + " belongs to a run with other parameters than " +
+                         (dir / "parameters.prm").string() + ": " +
+                         differences(checkpoint_->physics, definition()));
+  const double omega = case_.experiment.shaking.omega();
+  const double cycle = checkpoint_->run.shaking_step * checkpoint_->dt * omega / (2 * units::pi);
+  if (case_.run.cycles < cycle)
+    throw ParameterError("run/cycles = " + format_number(case_.run.cycles) +
+                         " ends before the checkpoint at cycle " + format_number(cycle) +
+                         " (allowed: run/cycles >= " + format_number(cycle) + ")");
+}
+
 Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
-  reporter_ = std::make_unique<DemReporter>(out, case_, opt.quiet);
+  reporter_ = std::make_unique<DemReporter>(out, case_, definition(), opt.quiet);
   run_ = std::make_unique<DemRun>(case_, *reporter_);
   const Experiment& e = case_.experiment;
   const dem::DemSystem& system = run_->system();
@@ -32,22 +93,26 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
               e.grains.big_count, e.shaking.frequency_rpm, system.dt(),
               case_.integration.steps_per_collision, system.threads());
   if (opt.resume) {
-    const std::string checkpoint = out.file("checkpoint.bin").string();
-    run_->resume([&](dem::DemSystem& s) { return dem::read_checkpoint(checkpoint, s); });
+    run_->resume(std::move(*checkpoint_));
+    checkpoint_.reset();
     reporter_->recover_index(run_->shaking().state().snapshots_written);
-    std::printf("resumed at cycle %.3f from %s\n", run_->shaking().cycle(), checkpoint.c_str());
+    std::printf("resumed at cycle %.3f from %s\n", run_->shaking().cycle(),
+                out.file("checkpoint.bin").c_str());
   } else {
     run_->prepare();
+    for (const auto& w : run_->warnings())
+      std::fprintf(stderr, "ratchet: warning: %s\n", w.c_str());
     if (const auto& s = run_->settled())
-      std::printf("settled in t = %.2f: kinetic energy per grain %.3e%s\n", s->time,
-                  s->kinetic_energy_per_grain,
-                  s->converged ? "" : "  WARNING: threshold not reached");
+      std::printf("settled in t = %.2f: kinetic energy per grain %.3e\n", s->time,
+                  s->kinetic_energy_per_grain);
     std::printf("fill height: highest grain top %.3f, mean column height %.3f\n",
                 run_->fill()->highest_top, run_->fill()->mean_column);
   }
   std::fflush(stdout);
-  reporter_->write_results(run_->shake());
-  return Status::completed;
+  const DemResult result = run_->shake();
+  const Status status = result.stopped_by_loss ? Status::grains_lost : Status::completed;
+  reporter_->write_results(result, status);
+  return status;
 }
 
 void DemJob::write_failure(OutputFolder& out, io::Json& summary) {

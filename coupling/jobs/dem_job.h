@@ -7,6 +7,7 @@
 #include "coupling/jobs/job.h"
 
 #include <memory>
+#include <optional>
 
 namespace ratchet {
 
@@ -18,6 +19,8 @@ public:
   std::string prepare(const std::string& case_dir) override;
   std::string default_output_directory() const override { return case_.output.directory; }
   bool resumable() const override { return true; }
+  std::vector<std::string> resume_changeable() const override;
+  void check_resume(const std::filesystem::path& dir) override;
   Status run(OutputFolder& out, const JobOptions& options) override;
   void write_failure(OutputFolder& out, io::Json& summary) override;
 
@@ -25,6 +28,7 @@ private:
   DemCase case_;
   std::unique_ptr<DemRun> run_;
   std::unique_ptr<class DemReporter> reporter_;
+  std::optional<dem::Checkpoint> checkpoint_; ///< read and checked by check_resume
 };
 
 } // namespace ratchet

@@ -21,8 +21,8 @@ std::string snapshot_name(int index) {
 }
 } // namespace
 
-DemReporter::DemReporter(OutputFolder& out, const DemCase& c, bool quiet)
-    : out_(out), case_(c), quiet_(quiet) {}
+DemReporter::DemReporter(OutputFolder& out, const DemCase& c, std::string definition, bool quiet)
+    : out_(out), case_(c), definition_(std::move(definition)), quiet_(quiet) {}
 
 void DemReporter::on_settling(double t, double ke) {
   if (quiet_ || wall_now() - last_settle_line_ < case_.run.progress_interval) return;
@@ -55,8 +55,18 @@ void DemReporter::on_snapshot(const dem::DemSystem& s, int index) {
 void DemReporter::on_checkpoint(const dem::DemSystem& s, const dem::ShakingRun& run) {
   const double t0 = wall_now();
   write_series(run.state().series);
-  dem::write_checkpoint(out_.file("checkpoint.bin").string(), s, run.state());
+  dem::write_checkpoint(out_.file("checkpoint.bin").string(), s, run.state(), definition_);
   seconds_ += wall_now() - t0;
+}
+
+void DemReporter::on_grains_lost(const dem::DemSystem& s, double cycle) {
+  std::fprintf(stderr,
+               "ratchet: %llu small and %llu big grains left the channel by cycle %.3f "
+               "(t = %.3f); the run stops here with status \"grains lost\" (results so far "
+               "are written; a smaller integration/steps per collision or a leaking wall is the "
+               "usual cause)\n",
+               static_cast<unsigned long long>(s.lost[dem::small]),
+               static_cast<unsigned long long>(s.lost[dem::big]), cycle, s.time);
 }
 
 void DemReporter::write_series(const dem::TimeSeries& series) {
@@ -73,9 +83,9 @@ void DemReporter::recover_index(int written) {
   }
 }
 
-io::Json dem_summary(const DemResult& r, double output_seconds) {
+io::Json dem_summary(const DemResult& r, double output_seconds, Status status) {
   io::Json j;
-  j["status"] = status_name(Status::completed);
+  j["status"] = status_name(status);
   j["ratchet_version"] = kVersion;
   j["grains"] = {
       {"small", r.small_grains}, {"big", r.big_grains}, {"total", r.small_grains + r.big_grains}};
@@ -127,10 +137,12 @@ io::Json dem_summary(const DemResult& r, double output_seconds) {
                         {"integration", s.stages.integration},
                         {"output", output_seconds}};
   j["neighbour_list_builds"] = s.list_builds;
+  j["resumed"] = r.resumed;
+  j["warnings"] = r.warnings;
   return j;
 }
 
-void DemReporter::write_results(const DemResult& r) {
+void DemReporter::write_results(const DemResult& r, Status status) {
   write_series(r.series);
   if (case_.diagnostics.pressure) {
     std::ostringstream prof;
@@ -139,7 +151,7 @@ void DemReporter::write_results(const DemResult& r) {
       prof << r.pressure_bin_y[b] << "," << r.pressure_bin_mean[b] << "\n";
     out_.write("pressure_profile.csv", prof.str());
   }
-  out_.write("summary.json", dem_summary(r, seconds_).dump(2) + "\n");
+  out_.write("summary.json", dem_summary(r, seconds_, status).dump(2) + "\n");
 
   const auto& t = r.seconds;
   const double known = t.stages.broad_search + t.stages.pair_forces + t.stages.wall_forces +

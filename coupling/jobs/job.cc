@@ -3,8 +3,10 @@
 
 #include "coupling/io/json.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 namespace ratchet {
 
@@ -20,6 +22,8 @@ const char* status_name(Status s) {
     return "parameter error";
   case Status::invariant_broken:
     return "invariant broken";
+  case Status::grains_lost:
+    return "grains lost";
   }
   return "failed";
 }
@@ -34,6 +38,8 @@ int exit_code(Status s) {
     return 2;
   case Status::invariant_broken:
     return 3;
+  case Status::grains_lost:
+    return 4;
   }
   return 1;
 }
@@ -45,6 +51,45 @@ void parse(io::ParameterFile& file, const JobOptions& opt) {
   for (const auto& o : opt.overrides) file.apply_override(o);
 }
 
+bool contains(const std::vector<std::string>& list, const std::string& item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+/// The parameters that define a run: all but those a resume may change and the folder.
+std::string definition_of(const io::ParameterFile& file, const std::vector<std::string>& free) {
+  std::string d;
+  for (const auto& [path, value] : file.values())
+    if (!contains(free, path) && path != "output/directory") d += path + " = " + value + "\n";
+  return d;
+}
+
+/// --resume: the run's own parameters.prm, then --set of what a resume may change only.
+void parse_for_resume(Job& job, io::ParameterFile& file, const JobOptions& opt,
+                      const fs::path& dir) {
+  if (!opt.case_file.empty())
+    throw ParameterError("--resume continues the run in " + dir.string() +
+                         " with its own parameters.prm; give no case file (changes with --set: " +
+                         "only run/cycles, run/progress interval, integration/threads)");
+  if (!fs::is_regular_file(dir / "checkpoint.bin"))
+    throw ParameterError("--resume: " + (dir / "checkpoint.bin").string() +
+                         " does not exist (the run wrote no checkpoint yet: start it again "
+                         "with --force)");
+  file.parse_file((dir / "parameters.prm").string());
+  const auto before = file.values();
+  for (const auto& o : opt.overrides) file.apply_override(o);
+  const auto after = file.values();
+  const auto free = job.resume_changeable();
+  for (std::size_t k = 0; k < after.size(); ++k)
+    if (after[k].second != before[k].second && !contains(free, after[k].first)) {
+      std::string allowed;
+      for (const auto& f : free) allowed += (allowed.empty() ? "" : ", ") + f;
+      throw ParameterError("--set " + after[k].first + " = " + after[k].second +
+                           ": this parameter defines the run and cannot change on --resume "
+                           "(it was " +
+                           before[k].second + "; a resume may change " + allowed + ")");
+    }
+}
+
 /// Parse, validate and decide the output folder; nothing is written. Throws ParameterError.
 fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) {
   fs::path dir;
@@ -54,22 +99,23 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
     if (opt.output_dir.empty())
       throw ParameterError("--resume needs --output-dir DIR of the run to continue");
     dir = opt.output_dir;
-    if (!fs::exists(dir / "checkpoint.bin"))
-      throw ParameterError("--resume: " + (dir / "checkpoint.bin").string() + " does not exist");
-    file.parse_file((dir / "parameters.prm").string()); // the run's own parameters
-    if (!opt.case_file.empty() || !opt.overrides.empty())
-      std::printf("note: --resume uses %s; the case file and --set are ignored\n",
-                  (dir / "parameters.prm").c_str());
+    parse_for_resume(job, file, opt, dir);
   } else {
     parse(file, opt);
     if (!opt.case_file.empty()) case_dir = fs::path(opt.case_file).parent_path().string();
   }
+  job.set_definition(definition_of(file, job.resume_changeable()));
   const std::string description = job.prepare(case_dir);
-  if (!opt.resume)
+  if (opt.resume)
+    job.check_resume(dir);
+  else
     dir = opt.output_dir.empty() ? fs::path(job.default_output_directory())
                                  : fs::path(opt.output_dir);
   if (opt.validate_only) {
-    std::printf("%s: valid (%s)\n", opt.case_file.empty() ? "default case" : opt.case_file.c_str(),
+    std::printf("%s: valid (%s)\n",
+                opt.resume              ? ("the run in " + dir.string()).c_str()
+                : opt.case_file.empty() ? "default case"
+                                        : opt.case_file.c_str(),
                 description.c_str());
     return {};
   }
@@ -77,7 +123,23 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
     throw ParameterError("output directory " + dir.string() +
                          " exists and is not empty (use --force to overwrite" +
                          (job.resumable() ? ", --resume to continue)" : ")"));
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw ParameterError("output directory " + dir.string() + " is a file");
   return dir;
+}
+
+/// Write the failure summary; a second failure (a full disk) is reported, not thrown.
+void write_failure_summary(Job& job, OutputFolder& out, const std::string& error) {
+  try {
+    io::Json summary;
+    summary["status"] = status_name(Status::failed);
+    summary["error"] = error;
+    job.write_failure(out, summary);
+    out.write("summary.json", summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: the failure summary could not be written either: %s\n",
+                 printable_line(e.what()).c_str());
+  }
 }
 
 } // namespace
@@ -96,27 +158,29 @@ int run_job(Job& job, const JobOptions& opt) {
   try {
     dir = settle_input(job, file, opt);
   } catch (const ParameterError& e) {
-    std::fprintf(stderr, "ratchet: parameter error: %s\n", e.what());
+    std::fprintf(stderr, "ratchet: parameter error: %s\n", printable_line(e.what()).c_str());
     return exit_code(Status::parameter_error);
   }
   if (opt.validate_only) return 0;
 
-  // From here on the input is valid: open the folder and record the parameters. A forced
-  // rerun first removes what an earlier run wrote, so no stale file is mistaken for new.
-  OutputFolder out(dir);
-  if (!opt.resume) {
-    if (opt.force) out.remove_recorded();
-    out.write("parameters.prm", file.print());
+  // From here on the input is valid: open the folder and record the parameters (a resume
+  // records the ones it changed). A forced rerun first removes what an earlier run wrote, so
+  // no stale file is mistaken for new.
+  std::unique_ptr<OutputFolder> out;
+  try {
+    out = std::make_unique<OutputFolder>(dir);
+    if (opt.force && !opt.resume) out->remove_recorded();
+    out->write("parameters.prm", file.print());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: cannot prepare the output folder: %s\n",
+                 printable_line(e.what()).c_str());
+    return exit_code(Status::failed);
   }
   try {
-    return exit_code(job.run(out, opt));
+    return exit_code(job.run(*out, opt));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratchet: run failed: %s\n", e.what());
-    io::Json summary;
-    summary["status"] = status_name(Status::failed);
-    summary["error"] = e.what();
-    job.write_failure(out, summary);
-    out.write("summary.json", summary.dump(2) + "\n");
+    std::fprintf(stderr, "ratchet: run failed: %s\n", printable_line(e.what()).c_str());
+    write_failure_summary(job, *out, e.what());
     return exit_code(Status::failed);
   }
 }

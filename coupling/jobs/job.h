@@ -7,6 +7,7 @@
 //   failed            1  runtime or numerical failure (the summary names the error)
 //   parameter error   2  invalid input or usage; nothing is written
 //   invariant broken  3  the run finished but broke an invariant; results written, not to trust
+//   grains lost       4  grains left the channel; the run stopped there, results written
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/io/json.h"
@@ -15,11 +16,13 @@
 #include "coupling/jobs/output_folder.h"
 
 #include <exception>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace ratchet {
 
-enum class Status { completed, failed, parameter_error, invariant_broken };
+enum class Status { completed, failed, parameter_error, invariant_broken, grains_lost };
 const char* status_name(Status s);
 int exit_code(Status s);
 
@@ -36,11 +39,25 @@ public:
   virtual std::string default_output_directory() const = 0;
   /// Whether --resume applies (a checkpointed run).
   virtual bool resumable() const { return false; }
+  /// Parameters that --set may change on --resume (e.g. run/cycles to extend a run); every
+  /// other parameter defines the run and must match its checkpoint.
+  virtual std::vector<std::string> resume_changeable() const { return {}; }
+  /// --resume: read and check the checkpoint in `dir` against definition() before anything
+  /// is written (and keep it for run). Throws ParameterError naming what is wrong.
+  virtual void check_resume(const std::filesystem::path& /*dir*/) {}
   /// Run and write the results into `out`. Throws on a runtime failure.
   virtual Status run(OutputFolder& out, const JobOptions& options) = 0;
   /// After a runtime failure: write what helps to understand it (failed state, partial
   /// series) and add to the summary, which the scaffold writes.
   virtual void write_failure(OutputFolder& /*out*/, io::Json& /*summary*/) {}
+
+  /// The parameters that define the run, one "section/name = value" a line (all but
+  /// resume_changeable() and output/directory): stored in checkpoints, compared on resume.
+  const std::string& definition() const { return definition_; }
+  void set_definition(std::string d) { definition_ = std::move(d); }
+
+private:
+  std::string definition_;
 };
 
 /// Everything between the command line and the job: returns the exit code.
