@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "continuum/closures.h"
 
+#include "coupling/base/parameter_error.h"
+
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -27,6 +32,49 @@ std::vector<std::string> split_csv(const std::string& line) {
   }
   return out;
 }
+
+/// Allowed values of a closure, as constant (parameter) or in a table column.
+struct ClosureRange {
+  double min, max;
+};
+/// In the order of column_names(); the parameters in declare() use the same ranges.
+constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6}, {0, 1e6},
+                                           {0, 1e6},    {0, 1e6},    {0, 10},  {1e-6, 100}};
+constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
+constexpr ClosureRange kTaperAngleRange{1, 89}; ///< degrees, as channel/taper angle
+
+/// How much of a value read from the table a message quotes [bytes].
+constexpr std::size_t kValueChars = 60;
+
+/// The table file opened; throws naming it if it is missing, a directory or unreadable.
+std::ifstream open_table(const std::string& what, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw std::invalid_argument(what + " does not exist");
+  // An ifstream opens a directory without complaint and then reads nothing.
+  if (fs::is_directory(status)) throw std::invalid_argument(what + " is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(what + " cannot be opened");
+  return in;
+}
+
+/// The number a cell holds, finite and within `range`; otherwise `fail` is called with what
+/// is wrong, naming the column.
+double cell_value(const std::string& cell, const std::string& column, ClosureRange range,
+                  const std::function<void(const std::string&)>& fail) {
+  const std::string at = "column " + column + ": ";
+  if (cell.empty()) fail(at + "the value is empty");
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (end != cell.c_str() + cell.size())
+    fail(at + "'" + printable_line(cell, kValueChars) + "' is not a number");
+  if (!std::isfinite(v)) fail(at + printable_line(cell, kValueChars) + " is not a finite number");
+  if (v < range.min || v > range.max)
+    fail(at + printable_line(cell, kValueChars) + " is outside the allowed range [" +
+         format_number(range.min) + ", " + format_number(range.max) + "]");
+  return v;
+}
 } // namespace
 
 const std::vector<std::string>& ClosureTable::column_names() {
@@ -37,31 +85,35 @@ const std::vector<std::string>& ClosureTable::column_names() {
 }
 
 ClosureTable ClosureTable::read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("closure table " + path + " cannot be opened");
+  const std::string what = "closures/table file = " + printable_line(path, 1000);
+  std::ifstream in = open_table(what, path);
   ClosureTable t;
   t.path_ = path;
   std::string line;
   int number = 0;
   bool header = false;
-  auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("closure table " + path + ", line " + std::to_string(number) +
-                                ": " + what);
+  auto fail = [&](const std::string& problem) {
+    throw std::invalid_argument(what + ", line " + std::to_string(number) + ": " + problem);
   };
   while (std::getline(in, line)) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
     const auto cells = split_csv(line);
     if (!header) {
-      if (cells.empty() || cells[0] != "frequency") fail("the first column must be 'frequency'");
+      if (cells.empty() || cells[0] != "frequency")
+        fail("the first column must be 'frequency', not '" +
+             printable_line(cells.empty() ? "" : cells[0], kValueChars) + "'");
       t.has_angles_ = cells.size() > 1 && cells[1] == "taper_angle";
       for (std::size_t c = t.has_angles_ ? 2 : 1; c < cells.size(); ++c) {
         const auto& names = column_names();
         const auto it = std::find(names.begin(), names.end(), cells[c]);
         if (it == names.end())
-          fail("unknown column '" + cells[c] + "'" +
+          fail("unknown column '" + printable_line(cells[c], kValueChars) + "'" +
                (cells[c] == "taper_angle" ? " (taper_angle must be the second column)" : ""));
-        t.columns_.push_back(static_cast<int>(it - names.begin()));
+        const int column = static_cast<int>(it - names.begin());
+        if (std::find(t.columns_.begin(), t.columns_.end(), column) != t.columns_.end())
+          fail("column '" + cells[c] + "' appears twice");
+        t.columns_.push_back(column);
       }
       header = true;
       continue;
@@ -71,16 +123,15 @@ ClosureTable ClosureTable::read_csv(const std::string& path) {
       fail(std::to_string(cells.size()) + " values, expected " +
            std::to_string(t.columns_.size() + keys));
     std::vector<double> row;
-    for (const auto& cell : cells) {
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(cell, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != cell.size() || cell.empty()) fail("'" + cell + "' is not a number");
-      row.push_back(v);
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const bool angle = t.has_angles_ && c == 1;
+      const std::string name = c == 0  ? "frequency"
+                               : angle ? "taper_angle"
+                                       : column_names()[t.columns_[c - keys]];
+      const ClosureRange range = c == 0  ? kFrequencyRange
+                                 : angle ? kTaperAngleRange
+                                         : kClosureRanges[t.columns_[c - keys]];
+      row.push_back(cell_value(cells[c], name, range, fail));
     }
     const double angle = t.has_angles_ ? row[1] : 0.0;
     if (t.groups_.empty() || angle != t.groups_.back().angle) {
@@ -95,7 +146,8 @@ ClosureTable ClosureTable::read_csv(const std::string& path) {
     g.rpm.push_back(row[0]);
     g.rows.emplace_back(row.begin() + static_cast<long>(keys), row.end());
   }
-  if (t.groups_.empty()) fail("no rows");
+  if (!header) fail("no header row: the file is empty or holds only comments");
+  if (t.groups_.empty()) fail("a header but no rows");
   return t;
 }
 
@@ -149,21 +201,22 @@ void ClosureParameters::declare(ParameterRegistry& r) {
   r.add_text("table file", table_file,
              "CSV closure table for source = table (format: docs/continuum.md); relative to "
              "the case file's folder.");
-  r.add("wall force big", v.wall_force_big, "g", -100, 100,
+  r.add("wall force big", v.wall_force_big, "g", kClosureRanges[0].min, kClosureRanges[0].max,
         "f_b: period-averaged axial push of the sidewalls per unit mass of the top layer.");
-  r.add("wall force small", v.wall_force_small, "g", -100, 100,
+  r.add("wall force small", v.wall_force_small, "g", kClosureRanges[1].min, kClosureRanges[1].max,
         "f_s: the same for the bottom layer.");
-  r.add("mobility big", v.mobility_big, "sqrt(d_s/g)", 0, 1e6,
+  r.add("mobility big", v.mobility_big, "sqrt(d_s/g)", kClosureRanges[2].min, kClosureRanges[2].max,
         "m_b: layer velocity per unit net axial force per unit mass, top layer.");
-  r.add("mobility small", v.mobility_small, "sqrt(d_s/g)", 0, 1e6, "m_s: the same, bottom layer.");
-  r.add("diffusion big", v.diffusion_big, "d_s sqrt(g d_s)", 0, 1e6,
-        "D_b: remixing diffusivity of the top layer.");
-  r.add("diffusion small", v.diffusion_small, "d_s sqrt(g d_s)", 0, 1e6,
-        "D_s: remixing diffusivity of the bottom layer.");
-  r.add("pressure factor", v.pressure_factor, "-", 0, 10,
+  r.add("mobility small", v.mobility_small, "sqrt(d_s/g)", kClosureRanges[3].min,
+        kClosureRanges[3].max, "m_s: the same, bottom layer.");
+  r.add("diffusion big", v.diffusion_big, "d_s sqrt(g d_s)", kClosureRanges[4].min,
+        kClosureRanges[4].max, "D_b: remixing diffusivity of the top layer.");
+  r.add("diffusion small", v.diffusion_small, "d_s sqrt(g d_s)", kClosureRanges[5].min,
+        kClosureRanges[5].max, "D_s: remixing diffusivity of the bottom layer.");
+  r.add("pressure factor", v.pressure_factor, "-", kClosureRanges[6].min, kClosureRanges[6].max,
         "kappa_P: interfacial pressure P = kappa_P rho_b g h_b (1 = lithostatic). With "
         "grains/density ratio it must give r = kappa_P rho_b/rho_s <= 1 (r > 1 is ill-posed).");
-  r.add("earth pressure", v.earth_pressure, "-", 1e-6, 100,
+  r.add("earth pressure", v.earth_pressure, "-", kClosureRanges[7].min, kClosureRanges[7].max,
         "K: ratio of axial to vertical normal stress in the layers.");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
@@ -185,8 +238,8 @@ ClosureValues ClosureParameters::at_frequency(double rpm) const {
   ClosureValues v = table_.empty() ? values : table_.front().at(rpm, taper_angle_deg, values);
   if (v.pressure_ratio() > 1.0) {
     std::ostringstream m;
-    m << "closures/pressure factor x grains/density ratio = " << v.pressure_ratio() << " at "
-      << rpm << " rpm (r = kappa_P rho_b/rho_s): allowed range [0, 1]; the two-layer model is "
+    m << "closures/pressure factor x grains/density ratio = " << v.pressure_ratio() << " at " << rpm
+      << " rpm (r = kappa_P rho_b/rho_s): allowed range [0, 1]; the two-layer model is "
       << "ill-posed for r > 1";
     throw std::invalid_argument(m.str());
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ratchet::continuum {
 
@@ -49,14 +50,17 @@ LayerDiagnostics diagnose(const TwoLayerModel& model, const Vector& h, int secti
       area[s] += a;
     }
   }
+  // Undefined values are NaN, as in the DEM: a section without cells has no mean, a line
+  // through one section mean has no slope, and a flat profile (P' = 0) has no kappa.
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> centres;
   for (int s = 0; s < sections; ++s) {
-    d.section_pressure.push_back(area[s] > 0 ? force[s] / area[s] : 0);
+    d.section_pressure.push_back(area[s] > 0 ? force[s] / area[s] : undefined);
     centres.push_back((s + 0.5) * Ls);
   }
-  d.pressure_gradient = fitted_slope(centres, d.section_pressure);
-  d.scaled_gradient = drive > 0 ? d.pressure_gradient / drive : 0;
-  d.kappa = d.scaled_gradient != 0 ? 1.0 / d.scaled_gradient : 0;
+  d.pressure_gradient = sections >= 2 ? fitted_slope(centres, d.section_pressure) : undefined;
+  d.scaled_gradient = drive > 0 ? d.pressure_gradient / drive : undefined;
+  d.kappa = d.scaled_gradient != 0 ? 1.0 / d.scaled_gradient : undefined; // NaN stays NaN
   return d;
 }
 

@@ -12,10 +12,13 @@ namespace ratchet::continuum {
 struct LayerDiagnostics {
   double segregation_index = 0;         ///< sigma_s = 2 (y_b^c - y_s^c) / L_t
   std::vector<double> scaled_shift;     ///< ybar_s(psi) = (L_t - y_s) / L_s
-  std::vector<double> section_pressure; ///< W-weighted mean P over each section
-  double pressure_gradient = 0;         ///< P' = dP/dy, least-squares line over sections
-  double scaled_gradient = 0;           ///< P' / (rho_s A omega^2)
-  double kappa = 0;                     ///< 1 / scaled gradient
+  std::vector<double> section_pressure; ///< W-weighted mean P over each section (NaN: no cell)
+  /// P' = dP/dy, least-squares line over sections; NaN for one section (no fit).
+  double pressure_gradient = 0;
+  /// P' / (rho_s A omega^2); NaN where P' is or A omega^2 = 0.
+  double scaled_gradient = 0;
+  /// 1 / scaled gradient; NaN where that is NaN or 0 (a flat profile has no kappa).
+  double kappa = 0;
 };
 
 /// psi in percent; `drive` = A omega^2 (nondimensional). The interfacial pressure is

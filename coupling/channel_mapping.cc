@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 
 namespace ratchet {
 
@@ -43,7 +44,13 @@ std::function<double(double)> slanted_wall_push(const continuum::ChannelProfile&
 
 continuum::ChannelProfile channel_profile(const dem::ChannelParameters& channel,
                                           const std::string& geometry_variant) {
-  auto geometry = std::make_shared<dem::ChannelGeometry>(channel);
+  const auto geometry = [&] {
+    try {
+      return std::make_shared<const dem::ChannelGeometry>(channel);
+    } catch (const std::invalid_argument& e) { // walls that fold back, cross, a bad file ...
+      throw ParameterError(e.what());
+    }
+  }();
   continuum::ChannelProfile p;
   p.length = geometry->length();
   if (geometry_variant == "homogenised") {

@@ -13,7 +13,8 @@ namespace ratchet {
 
 /// homogenised: constant W, the section-averaged width (nodes still on the section ends, so
 /// that section means are exact); width resolved: the channel's W(y) with its breaks, and the
-/// wall push where the sidewalls slant. Throws ParameterError for a width-resolved channel
+/// wall push where the sidewalls slant. Throws ParameterError for a channel the DEM geometry
+/// rejects (bad polyline file, walls that fold back or cross) and for a width-resolved channel
 /// whose walls do not widen it on balance.
 continuum::ChannelProfile channel_profile(const dem::ChannelParameters& channel,
                                           const std::string& geometry);

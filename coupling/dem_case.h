@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // All parameters of a DEM run, declared by the modules that use them, plus the checks that
-// span several modules (grains that cannot fit, walls below the bed).
+// span several modules (grains that cannot fit, walls below the bed, the state file against
+// the case).
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/experiment.h"
@@ -29,11 +30,17 @@ struct DemCase {
   dem::DiagnosticsParameters diagnostics;
   dem::RunParameters run;
   OutputParameters output;
+  /// Set by prepare once the state file is read and checked (the run reads it once more), and
+  /// by a resume, whose state comes from the checkpoint.
+  bool state_file_checked = false;
 
   void declare(ParameterRegistry& r);
   /// Lengths to d_s, then the cross-parameter checks (grains that cannot fit, walls below the
-  /// bed, a missing state file). Returns the channel. Throws ParameterError naming parameter,
-  /// value and allowed range.
+  /// bed, no grains, an averaging window outside the run), and a state file (source = csv or
+  /// hdf5) read and checked as the run will read it: its grain counts and its bed. Clamps
+  /// integration/threads to the machine's hardware threads, with a note on stdout. Returns the
+  /// channel. Nothing is written. Throws ParameterError naming parameter, value and allowed
+  /// range.
   dem::ChannelGeometry prepare();
 };
 

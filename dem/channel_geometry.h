@@ -5,6 +5,8 @@
 
 #include "coupling/base/parameter_registry.h"
 
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,14 @@ struct ChannelParameters {
   double upper_width() const; ///< u_w = l_w + 2 L_s cot(alpha)
 };
 
+/// Sidewall polylines, each running from y = 0 to y = L_t with y never decreasing (a step is two
+/// vertices at one y), and where each vertex came from, so that errors can point at it.
+struct Sidewalls {
+  std::vector<std::pair<double, double>> left, right; ///< (x, y) vertices [d_s]
+  std::string file;                         ///< the polyline file; empty when built in code
+  std::vector<int> left_lines, right_lines; ///< file line of each vertex; empty when built in code
+};
+
 struct WallSegment {
   double ax, ay, bx, by; ///< end points
   double tx, ty, len;    ///< unit tangent and length
@@ -37,7 +47,9 @@ struct WallSegment {
 class ChannelGeometry {
 public:
   explicit ChannelGeometry(const ChannelParameters& p);
-  /// Build from explicit sidewall polylines, each running from y = 0 to y = L_t.
+  /// Build from explicit sidewall polylines, each running from y = 0 to y = L_t. Both
+  /// constructors throw std::invalid_argument for walls that are not finite, fold back (y
+  /// decreasing), end at different y or cross or touch each other anywhere.
   ChannelGeometry(std::vector<std::pair<double, double>> left,
                   std::vector<std::pair<double, double>> right, int sections, double wall_height,
                   bool periodic);
@@ -67,8 +79,7 @@ public:
   double wrap(double y) const;
 
 private:
-  void build(std::vector<std::pair<double, double>> left,
-             std::vector<std::pair<double, double>> right);
+  void build(Sidewalls walls);
   static double polyline_x(const std::vector<std::pair<double, double>>& p, double y);
 
   std::vector<std::pair<double, double>> left_, right_;
@@ -84,8 +95,24 @@ std::vector<std::pair<double, double>> sawtooth_polyline(double lower_width, dou
                                                          double section_length, int sections,
                                                          double shift, double sign, bool periodic);
 
-/// Read "left x y" / "right x y" lines ('#' starts a comment). Throws on malformed input.
-void read_polyline_file(const std::string& path, std::vector<std::pair<double, double>>& left,
-                        std::vector<std::pair<double, double>>& right);
+/// Read "left x y" / "right x y" lines, x and y finite numbers in d_s ('#' starts a comment).
+/// Throws std::invalid_argument naming the file and the line of malformed input.
+Sidewalls read_polyline_file(const std::string& path);
+
+/// Helpers of the input-file readers (sidewall polylines here, state files in initial_state.cc);
+/// values from files go into messages through ratchet::printable_line, cut to 60 bytes.
+namespace input_text {
+/// How much of a value read from a file a message quotes [bytes].
+constexpr std::size_t value_chars = 60;
+/// The file named by `what` (e.g. "channel/sidewall file = walls.txt") opened for reading;
+/// throws std::invalid_argument "<what> does not exist", "... is a directory" or "... cannot be
+/// opened".
+std::ifstream open(const std::string& what, const std::string& path);
+/// The number a whole token spells (strtod syntax, so inf and nan too: callers reject
+/// non-finite values with their own message); empty if the token is no number.
+std::optional<double> parse_number(const std::string& token);
+/// The whitespace-separated words of a line.
+std::vector<std::string> words(const std::string& line);
+} // namespace input_text
 
 } // namespace ratchet::dem

@@ -75,22 +75,26 @@ EnergyState measure_energy(const DemSystem& system) {
   const GrainStore& g = system.grains();
   EnergyState e;
   const double V = system.frame_velocity();
+  double mass_height = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double ux = g.vx[i] + V; // lab-frame velocity
     e.kinetic_translational += 0.5 * g.mass[i] * (ux * ux + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
     e.kinetic_rotational +=
         0.5 / g.inv_inertia[i] * (g.wx[i] * g.wx[i] + g.wy[i] * g.wy[i] + g.wz[i] * g.wz[i]);
-    e.potential += g.mass[i] * g.z[i];
+    mass_height += g.mass[i] * g.z[i];
   }
+  // The gravity the integrator applies (0 when a test switches it off), so the balance closes.
+  e.potential = system.gravity * mass_height;
   e.elastic = system.elastic_energy(); // from the last force evaluation with energy on
   return e;
 }
 
 bool all_finite(const GrainStore& g) {
-  double s = 0;
-  for (std::size_t i = 0; i < g.size(); ++i)
-    s += g.x[i] + g.y[i] + g.z[i] + g.vx[i] + g.vy[i] + g.vz[i] + g.wx[i] + g.wy[i] + g.wz[i];
-  return std::isfinite(s);
+  // Value by value: a sum of large finite values can overflow to infinity.
+  for (const auto* field : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz})
+    for (double v : *field)
+      if (!std::isfinite(v)) return false;
+  return true;
 }
 
 } // namespace ratchet::dem

@@ -38,14 +38,15 @@ struct SegregationState {
 SegregationState measure_segregation(const GrainStore& g, const ChannelGeometry& geometry,
                                      const std::vector<double>& psi, int layers);
 
-/// Energies in the lab frame, where the walls move with velocity V along x.
+/// Energies in the lab frame, where the walls move with velocity V along x; the potential is
+/// sum m g z with g = DemSystem::gravity.
 struct EnergyState {
   double kinetic_translational = 0, kinetic_rotational = 0, potential = 0, elastic = 0;
   double total() const { return kinetic_translational + kinetic_rotational + potential + elastic; }
 };
 EnergyState measure_energy(const DemSystem& system);
 
-/// Health of a state: false if any position or velocity is not finite.
+/// Health of a state: false if any position, velocity or angular velocity is not finite.
 bool all_finite(const GrainStore& g);
 
 } // namespace ratchet::dem

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ratchet::dem {
 
@@ -67,10 +68,13 @@ PressureProfile measure_interfacial_pressure(const DemSystem& system,
     p.section_mean.push_back(sum / bins_per_section);
     centres.push_back((s + 0.5) * geo.section_length());
   }
-  p.gradient = fitted_slope(centres, p.section_mean);
+  // Undefined values are NaN, never a number that reads as a measurement: a line through one
+  // section mean has no slope, and kappa = A omega^2 / P' has none for a flat profile.
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  p.gradient = sections >= 2 ? fitted_slope(centres, p.section_mean) : undefined;
   const double a_omega2 = system.drive.gamma();
-  p.scaled_gradient = a_omega2 > 0 ? p.gradient / a_omega2 : 0;
-  p.kappa = p.scaled_gradient != 0 ? 1.0 / p.scaled_gradient : 0;
+  p.scaled_gradient = a_omega2 > 0 ? p.gradient / a_omega2 : undefined;
+  p.kappa = p.scaled_gradient != 0 ? 1.0 / p.scaled_gradient : undefined; // NaN stays NaN
   return p;
 }
 

@@ -14,9 +14,12 @@ struct PressureProfile {
   std::vector<double> collisional;  ///< P_c per bin
   std::vector<double> kinetic;      ///< sigma^k_zz per bin
   std::vector<double> section_mean; ///< mean P_t per section
-  double gradient = 0;              ///< P' = dP/dy from a linear fit over the sections
-  double scaled_gradient = 0;       ///< P' / (rho A omega^2), rho = rho_s = 1
-  double kappa = 0;                 ///< 1 / scaled gradient
+  /// P' = dP/dy from a linear fit over the sections; NaN for one section (no fit).
+  double gradient = 0;
+  /// P' / (rho A omega^2), rho = rho_s = 1; NaN where P' is or A omega^2 = 0.
+  double scaled_gradient = 0;
+  /// 1 / scaled gradient; NaN where that is NaN or 0 (a flat profile has no kappa).
+  double kappa = 0;
 };
 
 /// Bins of equal axial length, bins_per_section in each section; A_b is the bin's base area.

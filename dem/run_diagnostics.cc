@@ -60,6 +60,8 @@ private:
 };
 
 /// P', its scaled value, kappa and the section means; the window sums of the bin profile.
+/// Undefined values (P' of one section, kappa of a flat profile) are NaN: window means skip
+/// them and summary.json shows null.
 class Pressure : public RunDiagnostic {
 public:
   explicit Pressure(int bins_per_section) : bins_(bins_per_section) {}

@@ -30,6 +30,7 @@ add_subdirectory(dem)
 add_subdirectory(continuum)
 add_subdirectory(coupling)
 add_subdirectory(regression)
+add_subdirectory(reliability)
 
 # Every shipped case must parse and pass the cross-parameter checks.
 file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.prm)

@@ -23,6 +23,14 @@ std::string printable_line(const std::string& message, std::size_t max_length) {
     for (std::size_t k = 1; k < n; ++k)
       if (i + k >= message.size() || (static_cast<unsigned char>(message[i + k]) & 0xC0) != 0x80)
         n = 0;
+    if (n >= 2) {
+      const auto c1 = static_cast<unsigned char>(message[i + 1]);
+      // Not printable although well-formed: C1 controls (U+0080..U+009F), UTF-16 surrogates
+      // (U+D800..U+DFFF), overlong 3- and 4-byte forms and code points above U+10FFFF.
+      if ((c == 0xC2 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0) || (c == 0xE0 && c1 < 0xA0) ||
+          (c == 0xF0 && c1 < 0x90) || (c == 0xF4 && c1 >= 0x90))
+        n = 0;
+    }
     if (n == 0) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "\\x%02X", c);

@@ -219,18 +219,65 @@ void ParameterFile::rethrow_dealii(const std::exception& e, const std::string& w
   throw ParameterError(where + ": " + trim(msg));
 }
 
-void ParameterFile::parse_file(const std::string& path) {
+namespace {
+
+/// The text of a parameter file with its `include` lines replaced by the files they name (as
+/// deal.II would read them), so that a file including itself is an error, not a stack overflow.
+std::string expanded_text(const std::string& path, std::vector<std::string>& chain) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ParameterError("parameter file '" + path + "' is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParameterError("parameter file '" + path + "' cannot be opened");
+  const std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end())
+    throw ParameterError("parameter file '" + path + "' includes itself (through " + chain.back() +
+                         ")");
+  if (chain.size() >= 16)
+    throw ParameterError("parameter file '" + path + "': includes nested more than 16 deep");
   std::ostringstream bytes;
   bytes << in.rdbuf();
   std::string text = bytes.str();
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3); // a UTF-8 byte-order mark
   if (const std::string bad = first_non_text(text); !bad.empty())
     throw ParameterError("parameter file '" + path + "' is not a text file (" + bad + ")");
+  chain.push_back(canonical);
+  std::istringstream lines(text);
+  std::string out;
+  for (std::string line; std::getline(lines, line);) {
+    const std::string t = trim(line);
+    if (t.rfind("include ", 0) == 0 || t.rfind("include\t", 0) == 0) {
+      std::string name = trim(t.substr(8));
+      if (const auto hash = name.find('#'); hash != std::string::npos)
+        name = trim(name.substr(0, hash));
+      out += expanded_text(name, chain);
+    } else {
+      out += line + "\n";
+    }
+  }
+  chain.pop_back();
+  return out;
+}
+
+/// Whether a parameter text assigns anything (not only blank lines and comments).
+bool has_assignments(const std::string& text) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const std::string t = trim(line.substr(0, line.find('#')));
+    if (!t.empty()) return true;
+  }
+  return false;
+}
+
+} // namespace
+
+void ParameterFile::parse_file(const std::string& path) {
+  std::vector<std::string> chain;
+  const std::string text = expanded_text(path, chain);
+  if (!has_assignments(text))
+    throw ParameterError("parameter file '" + path +
+                         "' is empty (no 'set' lines); run without a case file for the default "
+                         "case");
   try {
     std::istringstream stream(text);
     prm_.parse_input(stream, path, "", false);

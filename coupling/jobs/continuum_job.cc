@@ -12,7 +12,7 @@ namespace ratchet {
 using continuum::big_layer;
 using continuum::small_layer;
 
-std::string ContinuumJob::prepare(const std::string& case_dir) {
+std::string ContinuumJob::prepare(const std::string& case_dir, bool /*resuming*/) {
   case_.prepare(case_dir);
   char text[160];
   std::snprintf(text, sizeof text, "%s, %d sections, %zu frequencies", case_.model.geometry.c_str(),

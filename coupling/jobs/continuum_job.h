@@ -10,7 +10,7 @@ namespace ratchet {
 class ContinuumJob : public Job {
 public:
   void declare(ParameterRegistry& r) override { case_.declare(r); }
-  std::string prepare(const std::string& case_dir) override;
+  std::string prepare(const std::string& case_dir, bool resuming) override;
   std::string default_output_directory() const override { return case_.output.directory; }
   Status run(OutputFolder& out, const JobOptions& options) override;
 

@@ -15,7 +15,8 @@ namespace ratchet {
 DemJob::DemJob() = default;
 DemJob::~DemJob() = default;
 
-std::string DemJob::prepare(const std::string& /*case_dir*/) {
+std::string DemJob::prepare(const std::string& /*case_dir*/, bool resuming) {
+  case_.state_file_checked = resuming;
   const dem::ChannelGeometry geometry = case_.prepare();
   char text[160];
   std::snprintf(text, sizeof text, "%d sections, L_t = %.4g, %d + %d grains", geometry.sections(),

@@ -16,7 +16,7 @@ public:
   DemJob();
   ~DemJob() override;
   void declare(ParameterRegistry& r) override { case_.declare(r); }
-  std::string prepare(const std::string& case_dir) override;
+  std::string prepare(const std::string& case_dir, bool resuming) override;
   std::string default_output_directory() const override { return case_.output.directory; }
   bool resumable() const override { return true; }
   std::vector<std::string> resume_changeable() const override;

@@ -105,7 +105,7 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
     if (!opt.case_file.empty()) case_dir = fs::path(opt.case_file).parent_path().string();
   }
   job.set_definition(definition_of(file, job.resume_changeable()));
-  const std::string description = job.prepare(case_dir);
+  const std::string description = job.prepare(case_dir, opt.resume);
   if (opt.resume)
     job.check_resume(dir);
   else

@@ -32,9 +32,9 @@ public:
   /// Declare every parameter of the job (bound to the job's case).
   virtual void declare(ParameterRegistry& r) = 0;
   /// Cross-parameter checks and preparation after parsing (`case_dir`: the case file's folder,
-  /// for relative paths). Returns a one-line description for --validate. Throws
-  /// ParameterError.
-  virtual std::string prepare(const std::string& case_dir) = 0;
+  /// for relative paths; `resuming`: the state comes from a checkpoint). Returns a one-line
+  /// description for --validate. Throws ParameterError.
+  virtual std::string prepare(const std::string& case_dir, bool resuming) = 0;
   /// output/directory of the case, used without --output-dir.
   virtual std::string default_output_directory() const = 0;
   /// Whether --resume applies (a checkpointed run).

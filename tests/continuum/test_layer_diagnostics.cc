@@ -44,6 +44,28 @@ TEST(LayerDiagnostics, LinearPressureGivesItsSlope) {
   EXPECT_NEAR(d.kappa, drive / (r * slope), 1e-9);
 }
 
+// Undefined values are NaN, as in the DEM: one section gives one section mean and no slope
+// (P', its scaled value and kappa NaN); an empty big layer gives P = 0 everywhere, P' = 0
+// exactly and no kappa = A omega^2 / P'; no drive (A omega^2 = 0) gives no scaled gradient.
+TEST(LayerDiagnostics, UndefinedGradientAndKappaAreNaN) {
+  TwoLayerModel model(100, 40, with_pressure_ratio(0.8));
+  const Vector layers = model.make_state(0.3, 0.7);
+  const auto one = diagnose(model, layers, 1, {5}, 0.5);
+  ASSERT_EQ(one.section_pressure.size(), 1u);
+  EXPECT_NEAR(one.section_pressure[0], 0.8 * 0.3, 1e-14);
+  EXPECT_TRUE(std::isnan(one.pressure_gradient)) << one.pressure_gradient;
+  EXPECT_TRUE(std::isnan(one.scaled_gradient)) << one.scaled_gradient;
+  EXPECT_TRUE(std::isnan(one.kappa)) << one.kappa;
+
+  const auto flat = diagnose(model, model.make_state(0.0, 0.7), 4, {5}, 0.5);
+  EXPECT_EQ(flat.pressure_gradient, 0.0);
+  EXPECT_TRUE(std::isnan(flat.kappa)) << flat.kappa;
+
+  const auto still = diagnose(model, layers, 4, {5}, 0.0);
+  EXPECT_TRUE(std::isnan(still.scaled_gradient)) << still.scaled_gradient;
+  EXPECT_TRUE(std::isnan(still.kappa)) << still.kappa;
+}
+
 // The relaxation time is L^2 / lambda with lambda = m K g H + D, H the mean thickness: the
 // coefficient of the single layer linearised about flat (as in the cosine-mode test), whose
 // slowest mode decays at lambda (pi/L)^2, i.e. after T / pi^2. Infinite for an immobile layer.

@@ -102,7 +102,7 @@ TEST(DemOutput, SummarySeriesAndSnapshotsAgree) {
     const fs::path h5 = dir / (*it)[3].str();
     ASSERT_TRUE(fs::exists(h5)) << h5;
     EXPECT_EQ(io::read_snapshot_size(h5.string()), grains);
-    EXPECT_NEAR(io::read_snapshot_time(h5.string()), t, 1e-5 * std::abs(t)); // 6 digits in XDMF
+    EXPECT_EQ(io::read_snapshot_time(h5.string()), t); // XDMF times carry every digit
   }
   EXPECT_EQ(steps, 5);
 }

@@ -232,6 +232,25 @@ TEST(Energy, LabFrameKineticRotationalPotentialAndElastic) {
   EXPECT_NEAR(measure_energy(sys).kinetic_translational, kt0, kTol * kt0);
 }
 
+TEST(Energy, PotentialUsesTheSystemsGravity) {
+  // E_p = sum m g z with the g the integrator applies (DemSystem::gravity): 0 with gravity off,
+  // halved at g = 1/2. Without it the balance of a test run without gravity drifts by the
+  // grains' m z. Tolerance: two products of exact inputs, kTol relative.
+  testing::Scene s;
+  s.integration.threads = 1;
+  s.build_box();
+  DemSystem& sys = *s.system;
+  sys.grains().add(s.species, small, 0, 10, 3);
+  sys.grains().add(s.species, big, 5, 12, 2.5);
+  sys.prepare();
+  const double mz = sys.grains().mass[0] * 3 + sys.grains().mass[1] * 2.5;
+  EXPECT_NEAR(measure_energy(sys).potential, mz, kTol * mz);
+  sys.gravity = 0.5;
+  EXPECT_NEAR(measure_energy(sys).potential, 0.5 * mz, kTol * mz);
+  sys.gravity = 0;
+  EXPECT_EQ(measure_energy(sys).potential, 0.0);
+}
+
 TEST(Health, AllFiniteFlagsNaNAndInfinityInAnyPositionOrVelocity) {
   SpeciesParameters sp;
   GrainStore g;
@@ -254,6 +273,16 @@ TEST(Health, AllFiniteFlagsNaNAndInfinityInAnyPositionOrVelocity) {
   h.x[1] = inf, h.vx[1] = -inf;
   EXPECT_FALSE(all_finite(h));
   EXPECT_TRUE(all_finite(GrainStore{})); // an empty bed is healthy
+}
+
+TEST(Health, LargeFiniteValuesAreHealthy) {
+  // Finite values whose sum overflows to infinity: each value is finite, so is the state.
+  SpeciesParameters sp;
+  GrainStore g;
+  const double large = 0.75 * std::numeric_limits<double>::max();
+  for (int k = 0; k < 4; ++k) g.add(sp, small, large, large, large, large, large, large);
+  ASSERT_TRUE(std::isinf(g.x[0] + g.y[0] + g.z[0]));
+  EXPECT_TRUE(all_finite(g));
 }
 
 // ----- Interfacial pressure (appendix B) ------------------------------------------------------
@@ -357,15 +386,36 @@ TEST(InterfacialPressureProfile, KineticPartIsTheVerticalVelocityVarianceOfTheLa
   EXPECT_NEAR(prof.gradient, -prof.section_mean[0] * 10 / 200, kTol * prof.section_mean[0]);
 }
 
-TEST(InterfacialPressureProfile, NoContactsGiveZeroPressureAndZeroKappa) {
-  // Without interface contacts every bin is empty: P = 0, P' = 0; kappa = 1/P' is reported as
-  // 0 by convention (not infinity).
+TEST(InterfacialPressureProfile, NoContactsGiveZeroPressureAndUndefinedKappa) {
+  // Without interface contacts every bin is empty: P = 0 and the fit of three zero section
+  // means is P' = 0 exactly; kappa = A omega^2 / P' is undefined: NaN (null in summary.json),
+  // not a number that reads as a measurement.
   PressureScene p;
   const PressureProfile prof = measure_interfacial_pressure(*p.s.system, {}, p.kBinsPerSection);
   for (int b = 0; b < p.bins(); ++b) EXPECT_EQ(prof.collisional[b] + prof.kinetic[b], 0.0);
   EXPECT_EQ(prof.gradient, 0.0);
   EXPECT_EQ(prof.scaled_gradient, 0.0);
-  EXPECT_EQ(prof.kappa, 0.0);
+  EXPECT_TRUE(std::isnan(prof.kappa)) << prof.kappa;
+}
+
+TEST(InterfacialPressureProfile, OneSectionHasNoGradient) {
+  // A single trapezium gives one section mean: a line through one point has no slope, so P',
+  // its scaled value and kappa are NaN; the bins and the section mean are still measured.
+  PressureScene p;
+  p.s.channel.sections = 1;
+  p.s.build();
+  DemSystem& sys = *p.s.system;
+  GrainStore& g = sys.grains();
+  g.add(p.s.species, small, 0, 1.25, 0.6);
+  g.add(p.s.species, big, 0, 1.25, 1.45);
+  const std::vector<InterfaceContact> contacts{{0, 1, 1.25, 1.0, 3.0 * p.bin_area(0)}};
+  const PressureProfile prof = measure_interfacial_pressure(sys, contacts, p.kBinsPerSection);
+  ASSERT_EQ(prof.section_mean.size(), 1u);
+  EXPECT_NEAR(prof.collisional[0], 3.0, kTol * 3.0);
+  EXPECT_NEAR(prof.section_mean[0], 3.0 / 4, kTol * 3.0);
+  EXPECT_TRUE(std::isnan(prof.gradient)) << prof.gradient;
+  EXPECT_TRUE(std::isnan(prof.scaled_gradient)) << prof.scaled_gradient;
+  EXPECT_TRUE(std::isnan(prof.kappa)) << prof.kappa;
 }
 
 } // namespace

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The run's diagnostics are plugins: the parameters choose the paper's ones, a registered
 // estimator gets its columns after them and is sampled at every row, and the forces a
-// diagnostic needs are evaluated for it.
+// diagnostic needs are evaluated for it. Undefined values are NaN and do not stop a run.
 #include "dem/initial_state.h"
 #include "dem/run.h"
 #include "tests/dem/test_support.h"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 namespace ratchet::dem {
@@ -72,6 +73,45 @@ TEST(RunDiagnostics, ARegisteredEstimatorIsSampledAtEveryRow) {
     ASSERT_GT(row[series.column("contacts")], 0);
     EXPECT_GT(row[n], 0);
   }
+}
+
+TEST(RunDiagnostics, UndefinedPressureGradientIsNaNAndTheRunGoesOn) {
+  // One trapezium: one section mean, so P', its scaled value and kappa are undefined in every
+  // row (NaN, null in summary.json), while the section's mean pressure is defined; the window mean
+  // of a column without a finite value is NaN, and the run finishes normally.
+  testing::Scene s;
+  s.channel.sections = 1;
+  s.species.small_count = 80, s.species.big_count = 30;
+  s.integration.threads = 1;
+  s.build();
+  InitialStateParameters initial;
+  initial.settle_max_time = 10;
+  insert_random(*s.system, s.species, initial);
+  s.system->prepare();
+  settle(*s.system, initial);
+  RunParameters run;
+  run.cycles = 0.01, run.snapshot_interval = 0, run.checkpoint_interval = 0;
+  run.progress_interval = 1e9;
+  DiagnosticsParameters diag;
+  diag.samples_per_cycle = 400;
+  diag.pressure = true;
+  RunObserver none;
+  ShakingRun shaking(*s.system, run, diag, none);
+  shaking.start();
+  shaking.run();
+  const TimeSeries& series = shaking.state().series;
+  ASSERT_GE(series.rows.size(), 4u);
+  const int section = series.column("pressure_section_0");
+  ASSERT_GE(section, 0);
+  EXPECT_EQ(series.column("pressure_section_1"), -1);
+  for (const char* name : {"pressure_gradient", "scaled_pressure_gradient", "kappa"}) {
+    SCOPED_TRACE(name);
+    const int c = series.column(name);
+    ASSERT_GE(c, 0);
+    for (const auto& row : series.rows) EXPECT_TRUE(std::isnan(row[c])) << row[c];
+    EXPECT_TRUE(std::isnan(series.window_mean(name, 0, 1)));
+  }
+  for (const auto& row : series.rows) EXPECT_TRUE(std::isfinite(row[section]));
 }
 
 } // namespace
