@@ -103,6 +103,32 @@ void check_averaging_window(const dem::DiagnosticsParameters& diagnostics,
                          "--set \"diagnostics/average to cycle=-1\")");
 }
 
+/// The broad search (dem/broad_search.cc) cuts the channel into cells one largest diameter plus
+/// the skin wide: a periodic channel needs three along its length, and the cell table must fit
+/// in memory. Checked here because the search runs inside a parallel region, where an error
+/// cannot be reported.
+void check_search_cells(const Experiment& experiment, const dem::IntegrationParameters& integration,
+                        const dem::ChannelGeometry& geometry) {
+  const double cell = std::max(1.0, experiment.grains.size_ratio) + integration.skin;
+  const double along = geometry.length() / cell;
+  if (geometry.periodic() && along < 3)
+    throw ParameterError("channel/periodic = true needs a channel at least 3 search cells long: "
+                         "L_t = " +
+                         format_number(geometry.length()) + " < 3 x (largest diameter + " +
+                         "integration/skin) = " + format_number(3 * cell) +
+                         " (allowed: more sections, longer sections or a smaller skin)");
+  const double across = (geometry.x_max() - geometry.x_min()) / cell + 3;
+  const double up = std::min(4096.0, experiment.channel.wall_height / cell + 2);
+  const double cells = (along + 3) * across * up;
+  constexpr double max_cells = 2e8; // 4 bytes each: 800 MB of cell table
+  if (cells > max_cells)
+    throw ParameterError("the channel needs " + format_number(cells) +
+                         " search cells (length x width x wall height in cells of largest "
+                         "diameter + integration/skin = " +
+                         format_number(cell) + "), more than the " + format_number(max_cells) +
+                         " allowed: check the channel's lengths and channel/length unit");
+}
+
 int hardware_threads() {
 #ifdef _OPENMP
   return omp_get_num_procs();
@@ -163,6 +189,7 @@ dem::ChannelGeometry DemCase::prepare() {
     throw ParameterError("shaking/frequency = " + format_number(experiment.shaking.frequency_rpm) +
                          " must be > 0 to run shaking cycles (allowed (0, 10000] rpm)");
   check_grains_fit(species, geometry);
+  check_search_cells(experiment, integration, geometry);
   check_averaging_window(diagnostics, run);
   clamp_threads(integration);
   if (initial.source == "random" && species.small_count + species.big_count == 0)

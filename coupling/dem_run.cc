@@ -48,7 +48,7 @@ void DemRun::prepare() {
     settled_ =
         dem::settle(system, initial, [this](double t, double ke) { hooks_.on_settling(t, ke); });
     settle_seconds_ = wall_now() - t0;
-    note_settling();
+    warn_if_settling_unconverged();
   }
   fill_ = dem::fill_height(system.grains(), geometry_);
   run_->start();
@@ -60,26 +60,44 @@ void DemRun::prepare() {
   p.seconds = preparation_seconds_, p.settle_seconds = settle_seconds_;
   run_->set_preparation(p);
   hooks_.on_snapshot(system, 0);
-  if (case_.run.checkpoint_interval > 0) {
+  // A bed that lost grains while settling stops at the first sample: nothing to resume.
+  if (case_.run.checkpoint_interval > 0 && !run_->stopped_by_loss()) {
     system.rebuild(); // as at every checkpoint: a resumed run starts from this list and order
     hooks_.on_checkpoint(system, *run_);
   }
 }
 
 void DemRun::resume(dem::Checkpoint checkpoint) {
+  const std::size_t written_threads = (checkpoint.wall_push.size() - 1) / 2;
+  const std::vector<std::string> columns = run_->state().series.columns;
   dem::RunState state = dem::restore_checkpoint(std::move(checkpoint), *system_);
+  if (state.series.columns != columns)
+    throw std::runtime_error("the checkpoint's time series has other columns than this run's "
+                             "diagnostics (written by another version?)");
+  const std::size_t bins = run_->pressure_bin_centres().size();
+  if (!state.pressure_bins_sum.empty() && state.pressure_bins_sum.size() != bins)
+    throw std::runtime_error("the checkpoint has " +
+                             std::to_string(state.pressure_bins_sum.size()) +
+                             " pressure bins, this run " + std::to_string(bins));
+  if (written_threads != static_cast<std::size_t>(system_->threads()))
+    warnings_.push_back("resumed on " + std::to_string(system_->threads()) +
+                        " threads from a checkpoint written on " + std::to_string(written_threads) +
+                        ": a valid continuation, but not bit-identical to an uninterrupted run");
   const dem::Preparation& p = state.preparation;
   if (p.settled) settled_ = p.settle;
-  note_settling();
+  warn_if_settling_unconverged();
   fill_ = p.fill;
   settle_seconds_ = p.settle_seconds, preparation_seconds_ = p.seconds;
   resumed_shaking_seconds_ = state.wall_seconds;
   run_->resume(std::move(state));
+  // The uninterrupted run made this list before its checkpoint: not one more build.
+  const std::size_t builds = system_->neighbours().builds;
   system_->rebuild();
+  system_->restore_bookkeeping(system_->stage_times(), builds);
   resumed_ = true;
 }
 
-void DemRun::note_settling() {
+void DemRun::warn_if_settling_unconverged() {
   if (!settled_ || settled_->converged) return;
   char text[320];
   std::snprintf(text, sizeof text,

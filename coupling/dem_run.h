@@ -93,7 +93,7 @@ public:
 
 private:
   DemResult summarise() const;
-  void note_settling();
+  void warn_if_settling_unconverged();
 
   DemCase case_;
   DemRunHooks& hooks_;

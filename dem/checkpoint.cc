@@ -56,18 +56,24 @@ public:
   Reader(const std::string& bytes, std::size_t from, std::string path)
       : in_(bytes), pos_(from), path_(std::move(path)) {}
   template <class T> void get(T& v) { read(&v, sizeof v); }
+  void get(bool& v) { // any byte but 0 or 1 is not a bool
+    std::uint8_t b;
+    read(&b, 1);
+    if (b > 1) fail("a flag byte " + std::to_string(int(b)));
+    v = b == 1;
+  }
   template <class T> void get(std::vector<T>& v) {
-    const std::uint64_t n = length(sizeof(T));
+    const std::uint64_t n = count(sizeof(T));
     v.resize(n);
     read(v.data(), sizeof(T) * n);
   }
   void get(std::string& s) {
-    const std::uint64_t n = length(1);
+    const std::uint64_t n = count(1);
     s.resize(n);
     read(s.data(), n);
   }
   /// A count of items of `size` bytes each that must still fit in the payload.
-  std::uint64_t length(std::size_t size) {
+  std::uint64_t count(std::size_t size) {
     std::uint64_t n;
     get(n);
     if (n > (in_.size() - pos_) / std::max<std::size_t>(1, size))
@@ -115,15 +121,20 @@ void check_values(const Checkpoint& c, const Reader& r) {
   std::sort(ids.begin(), ids.end());
   if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) r.fail("two grains share an id");
   const auto& series = c.run.series;
+  if (series.rows.empty()) r.fail("no time-series rows (shaking had not started)");
   for (const auto& row : series.rows)
     if (row.size() != series.columns.size()) r.fail("a time-series row has the wrong length");
+  if (c.run.snapshots_written < 0 || c.run.snapshots_written > 100000000)
+    r.fail("snapshot count " + std::to_string(c.run.snapshots_written));
+  if (c.wall_push.size() % 2 != 1 || !(c.wall_push[0] >= 0) || !std::isfinite(c.wall_push[0]))
+    r.fail("the wall-push sums");
 }
 } // namespace
 
 void write_checkpoint(const std::string& path, const DemSystem& s, const RunState& st,
-                      const std::string& physics) {
+                      const std::string& definition) {
   Writer w;
-  w.put(physics);
+  w.put(definition);
   w.put(s.time), w.put(s.steps), w.put(s.drive_start), w.put(s.drive.on), w.put(s.dt());
   w.put(s.lost[0]), w.put(s.lost[1]);
   w.put(s.ledger.dissipated), w.put(s.ledger.wall_work), w.put(s.ledger.body_work);
@@ -177,7 +188,7 @@ Checkpoint read_checkpoint(const std::string& path) {
 
   Reader r(bytes, kHeaderSize, path);
   Checkpoint c;
-  r.get(c.physics);
+  r.get(c.definition);
   r.get(c.time), r.get(c.steps), r.get(c.drive_start), r.get(c.drive_on), r.get(c.dt);
   r.get(c.lost[0]), r.get(c.lost[1]);
   r.get(c.ledger.dissipated), r.get(c.ledger.wall_work), r.get(c.ledger.body_work);
@@ -189,9 +200,9 @@ Checkpoint read_checkpoint(const std::string& path) {
   RunState& st = c.run;
   r.get(st.shaking_step), r.get(st.initial_small_in_last_section), r.get(st.initial_energy);
   r.get(st.snapshots_written), r.get(st.wall_seconds);
-  st.series.columns.resize(r.length(8));
+  st.series.columns.resize(r.count(8));
   for (auto& col : st.series.columns) r.get(col);
-  st.series.rows.resize(r.length(8));
+  st.series.rows.resize(r.count(8));
   for (auto& row : st.series.rows) r.get(row);
   r.get(st.pressure_bins_sum), r.get(st.pressure_bins_count);
   Preparation& p = st.preparation;

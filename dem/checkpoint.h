@@ -17,7 +17,7 @@ namespace ratchet::dem {
 
 /// Everything a checkpoint holds, as read from the file and checked.
 struct Checkpoint {
-  std::string physics; ///< the parameters that define the run, one "section/name = value" a line
+  std::string definition; ///< the parameters that define the run, "section/name = value" lines
   double time = 0, drive_start = 0, dt = 0, max_overlap = 0;
   std::uint64_t steps = 0, list_builds = 0;
   bool drive_on = false;
@@ -29,9 +29,9 @@ struct Checkpoint {
   RunState run;
 };
 
-/// Write atomically. `physics` is stored and compared on resume.
+/// Write atomically. `definition` is stored and compared on resume.
 void write_checkpoint(const std::string& path, const DemSystem& system, const RunState& state,
-                      const std::string& physics);
+                      const std::string& definition);
 /// Read and check the whole file: header, length, checksum, structure and values. Throws
 /// std::runtime_error naming the file and what is wrong; allocates nothing the file's size does
 /// not justify.

@@ -204,13 +204,30 @@ double read_time_attribute(hid_t file, const std::string& path) {
 /// Create path.tmp, let fill() write it, then rename over path.
 template <class F> void atomic_h5(const std::string& path, F fill) {
   const std::string tmp = path + ".tmp";
-  {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "HDF5: cannot create " + tmp);
-    fill(static_cast<hid_t>(file));
+  QuietHdf5Errors quiet; // a failed write is reported once, by our exception
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("HDF5: cannot create " + tmp);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  try {
+    fill(file);
+  } catch (...) {
+    H5Fclose(file);
+    std::remove(tmp.c_str()); // the previous version of `path` stays as it was
+    throw;
+  }
+  // H5Fclose writes the metadata and buffered data: a full disk may show only here.
+  if (H5Fclose(file) < 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("HDF5: cannot write " + path +
+                             " (closing the file failed: disk "
+                             "full or file too large?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
 }
 
 } // namespace

@@ -221,12 +221,17 @@ void ParameterFile::rethrow_dealii(const std::exception& e, const std::string& w
 
 namespace {
 
-/// The text of a parameter file with its `include` lines replaced by the files they name (as
-/// deal.II would read them), so that a file including itself is an error, not a stack overflow.
+/// The text of a parameter file with its `include` lines replaced by the files they name (the
+/// path as given, as deal.II reads it), so that a file including itself is an error, not a stack
+/// overflow. Messages about an included line name the top file.
 std::string expanded_text(const std::string& path, std::vector<std::string>& chain) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ParameterError("parameter file '" + path + "' is a directory, not a file");
+  if (!std::filesystem::exists(path, ec))
+    throw ParameterError("parameter file '" + path + "' does not exist");
+  if (!std::filesystem::is_regular_file(path, ec)) // a device such as /dev/zero never ends
+    throw ParameterError("parameter file '" + path + "' is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParameterError("parameter file '" + path + "' cannot be opened");
   const std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
@@ -246,7 +251,9 @@ std::string expanded_text(const std::string& path, std::vector<std::string>& cha
   std::string out;
   for (std::string line; std::getline(lines, line);) {
     const std::string t = trim(line);
-    if (t.rfind("include ", 0) == 0 || t.rfind("include\t", 0) == 0) {
+    // deal.II 9.4 reads both spellings.
+    const std::string word = t.substr(0, 8);
+    if (word == "include " || word == "include\t" || word == "INCLUDE " || word == "INCLUDE\t") {
       std::string name = trim(t.substr(8));
       if (const auto hash = name.find('#'); hash != std::string::npos)
         name = trim(name.substr(0, hash));

@@ -71,10 +71,19 @@ void DemJob::check_resume(const std::filesystem::path& dir) {
     throw ParameterError(std::string(e.what()) + " (cannot resume; start the run again with " +
                          "--force)");
   }
-  if (checkpoint_->physics != definition())
+  if (checkpoint_->definition != definition())
     throw ParameterError("checkpoint " + path + " belongs to a run with other parameters than " +
                          (dir / "parameters.prm").string() + ": " +
-                         differences(checkpoint_->physics, definition()));
+                         differences(checkpoint_->definition, definition()));
+  // Restore into a scratch run: what only a system of these parameters can check (time step,
+  // columns, pressure bins) fails here, before anything is written.
+  try {
+    DemRunHooks none;
+    DemRun probe(case_, none);
+    probe.resume(*checkpoint_);
+  } catch (const std::runtime_error& e) {
+    throw ParameterError("checkpoint " + path + " does not fit this run: " + e.what());
+  }
   const double omega = case_.experiment.shaking.omega();
   const double cycle = checkpoint_->run.shaking_step * checkpoint_->dt * omega / (2 * units::pi);
   if (case_.run.cycles < cycle)
@@ -96,6 +105,8 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
   if (opt.resume) {
     run_->resume(std::move(*checkpoint_));
     checkpoint_.reset();
+    for (const auto& w : run_->warnings())
+      std::fprintf(stderr, "ratchet: warning: %s\n", w.c_str());
     reporter_->recover_index(run_->shaking().state().snapshots_written);
     std::printf("resumed at cycle %.3f from %s\n", run_->shaking().cycle(),
                 out.file("checkpoint.bin").c_str());
@@ -119,10 +130,12 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
 void DemJob::write_failure(OutputFolder& out, io::Json& summary) {
   if (!run_) return;
   dem::DemSystem& system = run_->system();
+  summary["time"] = system.time;
+  // Before shaking there is no series: keep whatever an earlier part of the run wrote.
+  if (!run_->shaking().state().series.rows.empty())
+    reporter_->write_series(run_->shaking().state().series);
   io::write_snapshot(out.file("particles/failed_state.h5").string(), system.grains(), system.time,
                      run_->shaking().cycle());
-  reporter_->write_series(run_->shaking().state().series);
-  summary["time"] = system.time;
 }
 
 } // namespace ratchet

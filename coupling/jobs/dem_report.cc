@@ -79,7 +79,13 @@ void DemReporter::recover_index(int written) {
     const std::string name = snapshot_name(k);
     const auto path = out_.path() / name;
     if (!std::filesystem::exists(path)) continue;
-    xdmf_.add({name, io::read_snapshot_time(path.string()), io::read_snapshot_size(path.string())});
+    try {
+      xdmf_.add(
+          {name, io::read_snapshot_time(path.string()), io::read_snapshot_size(path.string())});
+    } catch (const std::runtime_error& e) { // a damaged snapshot costs its frame, not the run
+      std::fprintf(stderr, "ratchet: warning: %s is left out of particles.xdmf: %s\n", name.c_str(),
+                   printable_line(e.what()).c_str());
+    }
   }
 }
 

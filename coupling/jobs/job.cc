@@ -128,16 +128,22 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
   return dir;
 }
 
-/// Write the failure summary; a second failure (a full disk) is reported, not thrown.
+/// Write what the job keeps of a failed run, then the summary; a second failure (a full disk
+/// fails the large files first) is reported, not thrown.
 void write_failure_summary(Job& job, OutputFolder& out, const std::string& error) {
+  io::Json summary;
+  summary["status"] = status_name(Status::failed);
+  summary["error"] = printable_line(error); // JSON needs valid UTF-8
   try {
-    io::Json summary;
-    summary["status"] = status_name(Status::failed);
-    summary["error"] = error;
     job.write_failure(out, summary);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: the failed state could not be written: %s\n",
+                 printable_line(e.what()).c_str());
+  }
+  try {
     out.write("summary.json", summary.dump(2) + "\n");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratchet: the failure summary could not be written either: %s\n",
+    std::fprintf(stderr, "ratchet: the failure summary could not be written: %s\n",
                  printable_line(e.what()).c_str());
   }
 }

@@ -55,6 +55,27 @@ void expect_clear_error(const Outcome& o, std::initializer_list<const char*> wor
     EXPECT_NE(o.err.find(w), std::string::npos) << "'" << w << "' missing in: " << o.err;
 }
 
+// deal.II reads "include" and "INCLUDE"; a file that includes itself in either spelling is an
+// error naming it, not a stack overflow.
+TEST(BadInput, CaseFileIncludingItself) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_include_self";
+  fs::create_directories(dir);
+  for (const char* word : {"include", "INCLUDE"}) {
+    const fs::path file = dir / (std::string(word) + ".prm");
+    std::ofstream(file) << "# a loop\n" << word << " " << file.string() << "\n";
+    io::ParameterFile prm;
+    DemCase c;
+    c.declare(prm);
+    try {
+      prm.parse_file(file.string());
+      ADD_FAILURE() << word << ": accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("includes itself"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, UnknownKey) {
   expect_clear_error(run_with("subsection channel\n  set sectoins = 3\nend\n"), {"sectoins"});
 }

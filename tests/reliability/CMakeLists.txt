@@ -19,7 +19,7 @@ set_property(SOURCE test_corpus.cc APPEND PROPERTY OBJECT_DEPENDS
 ratchet_add_tests(reliability_fuzz_tests LABEL unit DEALII LIBS ratchet_jobs
   SOURCES test_fuzz.cc)
 ratchet_add_tests(reliability_kill_resume_tests LABEL verification
-  LIBS ${HDF5_C_LIBRARIES} MPI::MPI_C SOURCES test_kill_resume.cc)
+  LIBS ${HDF5_C_LIBRARIES} MPI::MPI_C nlohmann_json::nlohmann_json SOURCES test_kill_resume.cc)
 target_include_directories(reliability_kill_resume_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 ratchet_add_tests(reliability_write_failure_tests LABEL verification
   SOURCES test_write_failure.cc)

@@ -6,6 +6,7 @@
 #include "tests/reliability/reliability_support.h"
 
 #include <hdf5.h>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
@@ -238,6 +239,16 @@ TEST(KillResume, ResultsAreThoseOfAnUninterruptedRun) {
     }
     EXPECT_EQ(d, "") << "particles/" << name << (name == *ref_snaps.rbegin() ? " (final)" : "");
   }
+  // The summary of the resumed run is as complete as the uninterrupted one's: everything but
+  // wall-clock times and the resumed flag agrees exactly (settling block, list builds included).
+  auto physics_of = [](const fs::path& dir) {
+    nlohmann::json j = nlohmann::json::parse(read_file(dir / "summary.json"));
+    for (const char* key :
+         {"wall_seconds", "particle_steps_per_second", "stage_seconds", "resumed", "warnings"})
+      j.erase(key);
+    return j;
+  };
+  EXPECT_EQ(physics_of(run), physics_of(ref)) << "summary.json differs beyond its timings";
   // Nothing half-written is left behind or counted as a result.
   std::string manifest =
       fs::exists(run / ".ratchet-manifest") ? read_file(run / ".ratchet-manifest") : std::string();
