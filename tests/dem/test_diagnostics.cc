@@ -275,6 +275,26 @@ TEST(Health, AllFiniteFlagsNaNAndInfinityInAnyPositionOrVelocity) {
   EXPECT_TRUE(all_finite(GrainStore{})); // an empty bed is healthy
 }
 
+TEST(Health, AGrainWithANonFinitePositionIsAFailureNotALoss) {
+  // A NaN position is "outside the channel" too; removing it as lost would hide a broken
+  // state. The rebuild must throw and keep the grain; a grain really outside is counted lost.
+  testing::Scene s;
+  s.integration.threads = 1;
+  s.build_box();
+  DemSystem& sys = *s.system;
+  sys.grains().add(s.species, small, 0, 10, 3);
+  sys.grains().add(s.species, small, 0, 12, 3);
+  sys.prepare();
+  sys.grains().z[1] = -10; // below the floor: lost
+  sys.rebuild();
+  EXPECT_EQ(sys.lost[small], 1u);
+  EXPECT_EQ(sys.grains().size(), 1u);
+  sys.grains().x[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(sys.rebuild(), std::runtime_error);
+  EXPECT_EQ(sys.lost[small], 1u);
+  EXPECT_EQ(sys.grains().size(), 1u);
+}
+
 TEST(Health, LargeFiniteValuesAreHealthy) {
   // Finite values whose sum overflows to infinity: each value is finite, so is the state.
   SpeciesParameters sp;
