@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "continuum/closures.h"
 
+#include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 
 #include <algorithm>
@@ -46,19 +47,6 @@ constexpr ClosureRange kTaperAngleRange{1, 89}; ///< degrees, as channel/taper a
 /// How much of a value read from the table a message quotes [bytes].
 constexpr std::size_t kValueChars = 60;
 
-/// The table file opened; throws naming it if it is missing, a directory or unreadable.
-std::ifstream open_table(const std::string& what, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw std::invalid_argument(what + " does not exist");
-  // An ifstream opens a directory without complaint and then reads nothing.
-  if (fs::is_directory(status)) throw std::invalid_argument(what + " is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(what + " cannot be opened");
-  return in;
-}
-
 /// The number a cell holds, finite and within `range`; otherwise `fail` is called with what
 /// is wrong, naming the column.
 double cell_value(const std::string& cell, const std::string& column, ClosureRange range,
@@ -86,7 +74,7 @@ const std::vector<std::string>& ClosureTable::column_names() {
 
 ClosureTable ClosureTable::read_csv(const std::string& path) {
   const std::string what = "closures/table file = " + printable_line(path, 1000);
-  std::ifstream in = open_table(what, path);
+  std::ifstream in = open_input_file(what, path);
   ClosureTable t;
   t.path_ = path;
   std::string line;

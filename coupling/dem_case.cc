@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/dem_case.h"
 
+#include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/io/hdf5_output.h"
 
@@ -164,7 +165,7 @@ void check_state_file(const DemCase& c, const dem::ChannelGeometry& geometry) {
     if (initial.source == "csv") {
       origin.lines = dem::read_csv_grains(grains, species, initial.file);
     } else {
-      dem::input_text::open(origin.what(), initial.file); // missing or a directory: say so
+      open_input_file(origin.what(), initial.file); // missing or a directory: say so
       try {
         io::read_snapshot(initial.file, species, grains);
       } catch (const std::runtime_error& e) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dem/channel_geometry.h"
 
+#include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/units.h"
 
@@ -91,18 +92,6 @@ std::vector<std::pair<double, double>> sawtooth_polyline(double lw, double uw, d
 
 namespace input_text {
 
-std::ifstream open(const std::string& what, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw std::invalid_argument(what + " does not exist");
-  // An ifstream opens a directory without complaint and then reads nothing.
-  if (fs::is_directory(status)) throw std::invalid_argument(what + " is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(what + " cannot be opened");
-  return in;
-}
-
 std::optional<double> parse_number(const std::string& token) {
   if (token.empty()) return std::nullopt;
   char* end = nullptr;
@@ -123,7 +112,7 @@ std::vector<std::string> words(const std::string& line) {
 
 Sidewalls read_polyline_file(const std::string& path) {
   const std::string what = "channel/sidewall file = " + printable_line(path, 1000);
-  std::ifstream in = input_text::open(what, path);
+  std::ifstream in = open_input_file(what, path);
   Sidewalls walls;
   walls.file = path;
   std::string line;

@@ -104,10 +104,6 @@ Sidewalls read_polyline_file(const std::string& path);
 namespace input_text {
 /// How much of a value read from a file a message quotes [bytes].
 constexpr std::size_t value_chars = 60;
-/// The file named by `what` (e.g. "channel/sidewall file = walls.txt") opened for reading;
-/// throws std::invalid_argument "<what> does not exist", "... is a directory" or "... cannot be
-/// opened".
-std::ifstream open(const std::string& what, const std::string& path);
 /// The number a whole token spells (strtod syntax, so inf and nan too: callers reject
 /// non-finite values with their own message); empty if the token is no number.
 std::optional<double> parse_number(const std::string& token);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "dem/initial_state.h"
 
+#include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "dem/random.h"
 
@@ -186,7 +187,7 @@ std::vector<int> read_csv_grains(GrainStore& g, const SpeciesParameters& sp,
                                  const std::string& path) {
   check_species_distinguishable(sp, path);
   const StateOrigin origin{path, {}};
-  std::ifstream in = input_text::open(origin.what(), path);
+  std::ifstream in = open_input_file(origin.what(), path);
   std::vector<int> lines;
   std::string line;
   int lineno = 0;

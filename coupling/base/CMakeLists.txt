@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
 # What both models share: the parameter registry interface, the parameter error, units, atomic
 # files, wall clock and straight-line fits. No deal.II.
-add_library(ratchet_base atomic_file.cc least_squares.cc parameter_error.cc)
+add_library(ratchet_base atomic_file.cc input_file.cc least_squares.cc parameter_error.cc)
 target_link_libraries(ratchet_base PRIVATE Eigen3::Eigen)
