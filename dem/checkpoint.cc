@@ -16,7 +16,7 @@ namespace ratchet::dem {
 
 namespace {
 // Header: magic, payload length (uint64), CRC-32 of the payload (uint32); then the payload.
-constexpr char kMagic[] = "RATCHET-CHECKPOINT-2";
+constexpr char kMagic[] = "RATCHET-CHECKPOINT-3";
 constexpr std::size_t kMagicSize = sizeof kMagic - 1;
 constexpr std::size_t kHeaderSize = kMagicSize + 8 + 4;
 
@@ -155,6 +155,8 @@ void write_checkpoint(const std::string& path, const DemSystem& s, const RunStat
   w.put(p.settled), w.put(p.settle.time), w.put(p.settle.kinetic_energy_per_grain);
   w.put(p.settle.converged), w.put(p.fill.highest_top), w.put(p.fill.mean_column);
   w.put(p.seconds), w.put(p.settle_seconds);
+  w.put<std::uint64_t>(st.memory.size());
+  for (const auto& [name, values] : st.memory) w.put(name), w.put(values);
 
   const std::string& payload = w.bytes();
   std::string file(kMagic, kMagicSize);
@@ -209,6 +211,11 @@ Checkpoint read_checkpoint(const std::string& path) {
   r.get(p.settled), r.get(p.settle.time), r.get(p.settle.kinetic_energy_per_grain);
   r.get(p.settle.converged), r.get(p.fill.highest_top), r.get(p.fill.mean_column);
   r.get(p.seconds), r.get(p.settle_seconds);
+  for (std::uint64_t k = 0, n = r.count(16); k < n; ++k) {
+    std::string name;
+    r.get(name);
+    r.get(st.memory[name]);
+  }
   if (!r.at_end()) r.fail("bytes after the end of its contents");
   check_values(c, r);
   return c;

@@ -21,6 +21,11 @@ void DiagnosticsParameters::declare(ParameterRegistry& r) {
   r.add("pressure bins per section", pressure_bins_per_section, "-", 1, 1000,
         "Trapezoidal axial bins per section for the interfacial pressure.");
   r.add("energy", energy, "Energy balance: kinetic, potential, elastic, wall work, dissipation.");
+  r.add("transport", transport,
+        "Axial transport per species: mean axial displacement since shaking began and its "
+        "variance about the mean (drift-corrected mean-square displacement), unwrapped across a "
+        "periodic channel's ends; needs samples often enough that no grain moves L_t/2 between "
+        "two.");
   r.add("average from cycle", average_from_cycle, "cycles", 0.0, 1e9,
         "Start of the window for cycle averages.");
   r.add("average to cycle", average_to_cycle, "cycles", -1.0, 1e9,

@@ -20,6 +20,7 @@ struct DiagnosticsParameters {
   bool pressure = false;                                 ///< interfacial pressure and its gradient
   int pressure_bins_per_section = 10;
   bool energy = false;           ///< energy balance
+  bool transport = false;        ///< axial displacement and its variance per species
   double average_from_cycle = 0; ///< cycle-average window start
   double average_to_cycle = -1;  ///< window end; < 0 means the end of the run
 

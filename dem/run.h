@@ -12,6 +12,7 @@
 #include "dem/run_diagnostics.h"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,8 @@ struct RunState {
   std::uint64_t pressure_bins_count = 0;
   double wall_seconds = 0; ///< spent in earlier (killed) parts of the run
   Preparation preparation;
+  /// What a diagnostic keeps between samples (per-grain sums), by the diagnostic's name.
+  std::map<std::string, std::vector<double>> memory;
 };
 
 class ShakingRun {

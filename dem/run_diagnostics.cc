@@ -4,8 +4,13 @@
 #include "dem/interfacial_pressure.h"
 #include "dem/run.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace ratchet::dem {
 
@@ -134,6 +139,56 @@ public:
   }
 };
 
+/// Axial transport per species, for the mobility and remixing closures: the mean axial
+/// displacement since shaking began and its variance about that mean (the drift-corrected
+/// mean-square displacement, 2 D t for diffusion). A periodic channel wraps y, so displacements
+/// are unwrapped between samples by the nearest image: exact while no grain moves L_t/2 between
+/// two samples. The last y and the displacement of each grain id live in the run state, so a
+/// checkpoint carries them.
+class AxialTransport : public RunDiagnostic {
+public:
+  std::vector<std::string> columns(const DemSystem&) const override {
+    return {"axial_shift_small", "axial_shift_big", "axial_msd_small", "axial_msd_big"};
+  }
+  void start(DemSystem& system, RunState& state) override {
+    const GrainStore& g = system.grains();
+    std::uint32_t ids = 0;
+    for (auto id : g.id) ids = std::max(ids, id + 1);
+    auto& m = state.memory[kName];
+    m.assign(2 * std::size_t{ids}, 0.0); // per id: last y, displacement
+    for (std::size_t i = 0; i < g.size(); ++i) m[2 * g.id[i]] = g.y[i];
+  }
+  void sample(DemSystem& system, RunState& state, bool, std::vector<double>& row) override {
+    const GrainStore& g = system.grains();
+    const ChannelGeometry& geometry = system.geometry();
+    auto& m = state.memory[kName];
+    std::array<double, 2> sum{0, 0};
+    std::array<std::size_t, 2> n{0, 0};
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (2 * std::size_t{g.id[i]} + 1 >= m.size())
+        throw std::runtime_error("axial transport: grain " + std::to_string(g.id[i]) +
+                                 " has no recorded start (sampled before start?)");
+      double& last = m[2 * g.id[i]];
+      double dy = g.y[i] - last;
+      if (geometry.periodic()) dy -= geometry.length() * std::round(dy / geometry.length());
+      last = g.y[i];
+      m[2 * g.id[i] + 1] += dy;
+      sum[g.species[i]] += m[2 * g.id[i] + 1], ++n[g.species[i]];
+    }
+    std::array<double, 2> mean, var{0, 0};
+    for (int s = 0; s < 2; ++s) mean[s] = n[s] ? sum[s] / n[s] : std::nan("");
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double d = m[2 * g.id[i] + 1] - mean[g.species[i]];
+      var[g.species[i]] += d * d;
+    }
+    for (int s = 0; s < 2; ++s) var[s] = n[s] ? var[s] / n[s] : std::nan("");
+    row.insert(row.end(), {mean[small], mean[big], var[small], var[big]});
+  }
+
+private:
+  static constexpr const char* kName = "axial_transport";
+};
+
 } // namespace
 
 RunDiagnostics make_diagnostics(const DiagnosticsParameters& p) {
@@ -142,6 +197,7 @@ RunDiagnostics make_diagnostics(const DiagnosticsParameters& p) {
   if (p.layerwise) d.push_back(std::make_unique<Layerwise>(p.layers));
   if (p.pressure) d.push_back(std::make_unique<Pressure>(p.pressure_bins_per_section));
   if (p.energy) d.push_back(std::make_unique<Energy>());
+  if (p.transport) d.push_back(std::make_unique<AxialTransport>());
   d.push_back(std::make_unique<Health>());
   return d;
 }

@@ -37,7 +37,8 @@ struct Case {
     diagnostics.samples_per_cycle = 200;
     diagnostics.energy = true;
     diagnostics.pressure = true;
-    integration.threads = 2; // the cross-thread force path must reproduce too
+    diagnostics.transport = true; // per-grain memory the checkpoint must carry
+    integration.threads = 2;      // the cross-thread force path must reproduce too
   }
 };
 

@@ -114,5 +114,43 @@ TEST(RunDiagnostics, UndefinedPressureGradientIsNaNAndTheRunGoesOn) {
   for (const auto& row : series.rows) EXPECT_TRUE(std::isfinite(row[section]));
 }
 
+// Transport in a periodic channel: grains moved by hand, 0.3 L_t a sample (below the L_t/2 the
+// unwrapping needs), wrap through the ends as the broad search wraps them. Known answers: the
+// small grains all move +v per sample, so their mean shift is k v and their spread 0; the big
+// grains move +v and -v, mean 0 and variance (k v)^2. Exact up to the round-off of adding and
+// wrapping numbers of size L_t: tolerance 1e-12 L_t per sample.
+TEST(RunDiagnostics, AxialTransportUnwrapsAPeriodicChannel) {
+  testing::Scene s;
+  s.channel.periodic = true;
+  s.integration.threads = 1;
+  s.build_box(40, 40, 100);
+  DemSystem& sys = *s.system;
+  const double L = s.geometry->length();
+  GrainStore& g = sys.grains();
+  g.add(s.species, small, 0, 5, 3), g.add(s.species, small, 0, 25, 3);
+  g.add(s.species, big, 8, 10, 3), g.add(s.species, big, -8, 30, 3);
+  DiagnosticsParameters p;
+  p.segregation = false, p.transport = true;
+  auto diagnostics = make_diagnostics(p);
+  auto& transport = *diagnostics.front();
+  ASSERT_EQ(transport.columns(sys).size(), 4u);
+  RunState state;
+  transport.start(sys, state);
+  const double v = 0.3 * L;
+  for (int k = 1; k <= 7; ++k) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double step = g.species[i] == small || g.x[i] > 0 ? v : -v;
+      g.y[i] = s.geometry->wrap(g.y[i] + step);
+    }
+    std::vector<double> row;
+    transport.sample(sys, state, true, row);
+    const double tol = 1e-12 * L * k;
+    EXPECT_NEAR(row[0], k * v, tol) << "small mean shift, sample " << k;
+    EXPECT_NEAR(row[1], 0.0, tol) << "big mean shift";
+    EXPECT_NEAR(row[2], 0.0, tol * L) << "small spread";
+    EXPECT_NEAR(row[3], (k * v) * (k * v), 2 * tol * k * v) << "big spread";
+  }
+}
+
 } // namespace
 } // namespace ratchet::dem
