@@ -35,29 +35,16 @@ bool parse_double(const std::string& text, double& out) {
 std::string first_non_text(const std::string& text) {
   int line = 1;
   for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    std::size_t extra = 0;
+    const char c = text[i];
     if (c == '\n') ++line;
-    if (c < 0x80) {
-      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') extra = std::string::npos;
-      if (c == 0x7f) extra = std::string::npos;
-    } else if ((c & 0xE0) == 0xC0 && c >= 0xC2)
-      extra = 1;
-    else if ((c & 0xF0) == 0xE0)
-      extra = 2;
-    else if ((c & 0xF8) == 0xF0 && c <= 0xF4)
-      extra = 3;
-    else
-      extra = std::string::npos;
-    for (std::size_t k = 1; extra != std::string::npos && k <= extra; ++k)
-      if (i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80)
-        extra = std::string::npos;
-    if (extra == std::string::npos) {
+    const std::size_t n = c == '\t' || c == '\n' || c == '\r' ? 1 : printable_length(text, i);
+    if (n == 0) {
       char where[64];
-      std::snprintf(where, sizeof where, "byte 0x%02X on line %d", c, line);
+      std::snprintf(where, sizeof where, "byte 0x%02X on line %d", static_cast<unsigned char>(c),
+                    line);
       return where;
     }
-    i += 1 + extra;
+    i += n;
   }
   return "";
 }

@@ -236,11 +236,9 @@ TEST_P(Fuzz, NeverCrashesNeverWritesOnBadInput) {
     return o;
   };
 
-  // The valid input itself passes.
-  {
-    if (!t.checkpoint) write_file(file, valid);
-    const JobOptions o = options_for(file);
-    const ProcessResult r = run_in_child(
+  // The job's --validate in a forked child, as the executable's main would run it.
+  auto validate_in_child = [&](const JobOptions& o) {
+    return run_in_child(
         [&] {
           return as_main_would([&] {
             if (t.model == "dem") {
@@ -252,6 +250,13 @@ TEST_P(Fuzz, NeverCrashesNeverWritesOnBadInput) {
           });
         },
         {30, cwd});
+  };
+
+  // The valid input itself passes.
+  {
+    if (!t.checkpoint) write_file(file, valid);
+    const JobOptions o = options_for(file);
+    const ProcessResult r = validate_in_child(o);
     ASSERT_TRUE(r.exited() && r.exit_code == 0) << "the valid input fails:\n" << r.describe();
   }
 
@@ -263,18 +268,7 @@ TEST_P(Fuzz, NeverCrashesNeverWritesOnBadInput) {
     write_file(file, bytes);
     const TreeHash before = hash_tree(tmp.path());
     const JobOptions o = options_for(file);
-    const ProcessResult r = run_in_child(
-        [&] {
-          return as_main_would([&] {
-            if (t.model == "dem") {
-              DemJob job;
-              return run_job(job, o);
-            }
-            ContinuumJob job;
-            return run_job(job, o);
-          });
-        },
-        {30, cwd});
+    const ProcessResult r = validate_in_child(o);
     judge(t, r, tree_changes(before, hash_tree(tmp.path())),
           "variant " + std::to_string(k) + " (" + what + ")", inproc);
   }
