@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The bridge: the experiment both models share and the DEM-to-continuum mapping, runs as
-# library calls (dem_run, continuum_run), the I/O formats (io/), the jobs behind each
-# subcommand (jobs/) and the executable (app/).
+# library calls (dem_run, continuum_run), the calibration's short runs and fits
+# (calibration/), the I/O formats (io/), the jobs behind each subcommand (jobs/) and the
+# executable (app/).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/coupling/version.h @ONLY)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -12,6 +13,11 @@ target_link_libraries(ratchet_io ratchet_dem ratchet_base nlohmann_json::nlohman
                       ${HDF5_C_LIBRARIES} MPI::MPI_C)
 
 add_library(ratchet_coupling
+  calibration/calibration_parameters.cc
+  calibration/calibration_point.cc
+  calibration/closure_fit.cc
+  calibration/ranks.cc
+  calibration/run_cache.cc
   channel_mapping.cc
   continuum_case.cc
   continuum_run.cc
@@ -23,6 +29,8 @@ ratchet_use_dealii(ratchet_coupling)
 target_link_libraries(ratchet_coupling ratchet_io ratchet_dem ratchet_continuum)
 
 add_library(ratchet_jobs
+  jobs/calibrate_job.cc
+  jobs/calibrate_report.cc
   jobs/continuum_job.cc
   jobs/continuum_report.cc
   jobs/dem_job.cc

@@ -193,10 +193,11 @@ dem::ChannelGeometry DemCase::prepare() {
   check_search_cells(experiment, integration, geometry);
   check_averaging_window(diagnostics, run);
   clamp_threads(integration);
-  if (initial.source == "random" && species.small_count + species.big_count == 0)
+  const bool inserted = initial.source == "random" || initial.source == "layered";
+  if (inserted && species.small_count + species.big_count == 0)
     throw ParameterError("grains/small count + grains/big count = 0: there is nothing to shake "
                          "(allowed: at least one grain)");
-  if (initial.source != "random" && !state_file_checked) {
+  if (!inserted && !state_file_checked) {
     check_state_file(*this, geometry);
     state_file_checked = true;
   }

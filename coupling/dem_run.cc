@@ -36,7 +36,7 @@ void DemRun::prepare() {
   dem::DemSystem& system = *system_;
   const auto& initial = case_.initial;
   const auto& grains = case_.experiment.grains;
-  if (initial.source == "random")
+  if (initial.source == "random" || initial.source == "layered")
     dem::insert_random(system, grains, initial);
   else if (initial.source == "csv")
     dem::read_csv_state(system, grains, initial.file);

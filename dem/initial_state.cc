@@ -18,8 +18,11 @@ namespace ratchet::dem {
 
 void InitialStateParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "initial state");
-  r.add_choice("source", source, {"random", "csv", "hdf5"},
-               "random: mixed grains inserted without overlap from 'seed'; csv: lines x, y, z, "
+  r.add_choice("source", source, {"random", "layered", "csv", "hdf5"},
+               "random: mixed grains inserted without overlap from 'seed'; layered: the same, "
+               "small grains in the lower part of the cloud and big ones above it (the state "
+               "the rapid vertical sorting produces, the start of a calibration run); csv: "
+               "lines x, y, z, "
                "vx, vy, vz, diameter; hdf5: a Ratchet particle snapshot "
                "(particles/particles_NNNNN.h5, or any HDF5 file with /position, /velocity and "
                "/radius). checkpoint.bin is not HDF5: continue a run from it with --resume. A "
@@ -82,12 +85,18 @@ void insert_random(DemSystem& system, const SpeciesParameters& sp,
   std::vector<Species> order;
   order.insert(order.end(), sp.small_count, small);
   order.insert(order.end(), sp.big_count, big);
-  for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
+  const bool layered = p.source == "layered";
+  if (!layered)
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
 
-  double solid = 0;
+  double solid = 0, solid_small = 0;
   for (auto s : order) solid += sp.mass(s) / (s == small ? 1.0 : sp.density_ratio);
+  solid_small = sp.small_count * sp.mass(small);
   const double area = geo.area(0, geo.length());
   double top = solid / (p.insertion_packing * area) + sp.size_ratio;
+  // Layered: the small grains fill the cloud up to their share of its height, the big ones
+  // start there (both bounds grow together when the cloud is crowded).
+  double interface = layered ? solid_small / (p.insertion_packing * area) + 1.0 : 0.0;
   const double r_max = 0.5 * sp.size_ratio;
   // Hash grid of inserted grains for the overlap test.
   const double cell = 2 * r_max;
@@ -99,11 +108,13 @@ void insert_random(DemSystem& system, const SpeciesParameters& sp,
   for (Species s : order) {
     const double r = 0.5 * sp.diameter(s);
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 2000 == 0) top *= 1.1; // crowded: make the cloud taller
+      if (attempt > 0 && attempt % 2000 == 0) top *= 1.1, interface *= 1.1; // crowded: taller
       const double x = rng.uniform(geo.x_min() + r, geo.x_max() - r);
       const double y =
           rng.uniform(geo.periodic() ? 0.0 : r, geo.length() - (geo.periodic() ? 0 : r));
-      const double z = rng.uniform(r, top - r);
+      const double z_low = layered && s == big ? interface + r : r;
+      const double z_high = layered && s == small ? interface - r : top - r;
+      const double z = rng.uniform(z_low, std::max(z_low, z_high));
       if (!geo.contains(x, y) || geo.wall_distance(x, y) < r * 1.001) continue;
       // Periodic channels: test the images too, via wrapped cell indices below.
       const long long ix = std::floor(x / cell), iy = std::floor(y / cell),

@@ -13,7 +13,7 @@
 namespace ratchet::dem {
 
 struct InitialStateParameters {
-  std::string source = "random"; ///< random | csv | hdf5
+  std::string source = "random"; ///< random | layered | csv | hdf5
   std::string file;              ///< for csv / hdf5
   int seed = 1;
   double insertion_packing = 0.25; ///< solid fraction of the loose inserted cloud
@@ -34,7 +34,8 @@ struct FillHeight {
 };
 FillHeight fill_height(const GrainStore& g, const ChannelGeometry& geometry);
 
-/// Place n_s small and n_b big grains at random without overlap, in random species order.
+/// Place n_s small and n_b big grains at random without overlap: in random species order, or
+/// (source = layered) small grains below the big ones.
 void insert_random(DemSystem& system, const SpeciesParameters& sp, const InitialStateParameters& p);
 
 /// Read a CSV with one grain a line: exactly seven finite numbers x, y, z, vx, vy, vz, diameter

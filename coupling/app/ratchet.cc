@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The ratchet executable: parses the command line and hands over to a job.
+#include "coupling/calibration/ranks.h"
+#include "coupling/jobs/calibrate_job.h"
 #include "coupling/jobs/continuum_job.h"
 #include "coupling/jobs/dem_job.h"
 #include "coupling/version.h"
@@ -23,11 +25,16 @@ const char* kUsage =
     "  continuum [CASE.prm]   run the two-layer continuum model to steady state, at\n"
     "                         shaking/frequency or over the sweep/frequencies list (without\n"
     "                         CASE.prm: the default experiment of 'dem', illustrative closures)\n"
-    "  parameters [dem|continuum] [CASE.prm]\n"
-    "                         print the documented parameter file of 'dem' (default) or\n"
-    "                         'continuum': defaults, or the case with its --set overrides\n"
+    "  calibrate [CASE.prm]   measure the continuum closures of the case's scene by short DEM\n"
+    "                         runs of its periodic cell at each calibration/frequencies value\n"
+    "                         (imposed body forces, cached, extended to the target error);\n"
+    "                         writes closures.csv for the continuum model\n"
+    "  parameters [dem|continuum|calibrate] [CASE.prm]\n"
+    "                         print the documented parameter file of 'dem' (default),\n"
+    "                         'continuum' or 'calibrate': defaults, or the case with its --set\n"
+    "                         overrides\n"
     "\n"
-    "Options of 'dem' and 'continuum':\n"
+    "Options of 'dem', 'continuum' and 'calibrate':\n"
     "  --set SECTION/NAME=VALUE  override one parameter (repeatable), e.g.\n"
     "                            --set \"shaking/frequency=110\"\n"
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
@@ -70,13 +77,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    if (command != "dem" && command != "continuum" && command != "parameters")
+    if (command != "dem" && command != "continuum" && command != "calibrate" &&
+        command != "parameters")
       return usage_error("unknown command '" + command + "'");
     ratchet::JobOptions o;
     int first = 2;
     std::string model = "dem";
     if (command == "parameters" && argc > 2 &&
-        (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0))
+        (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0 ||
+         std::strcmp(argv[2], "calibrate") == 0))
       model = argv[2], first = 3;
     for (int k = first; k < argc; ++k) {
       const std::string a = argv[k];
@@ -112,6 +121,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<ratchet::Job> job;
     if (model == "dem")
       job = std::make_unique<ratchet::DemJob>();
+    else if (model == "calibrate")
+      job = std::make_unique<ratchet::CalibrateJob>();
     else
       job = std::make_unique<ratchet::ContinuumJob>();
     if (command == "parameters") {
@@ -119,6 +130,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.resume && !job->resumable()) return usage_error("--resume is for 'dem' runs only");
+    if (model != "calibrate") return ratchet::run_job(*job, o);
+    // Under mpirun the calibration's runs spread over the ranks; rank 0 writes the results.
+    ratchet::ranks::Session mpi(argc, argv);
+    o.output_rank = ratchet::ranks::rank() == 0;
     return ratchet::run_job(*job, o);
   } catch (const ratchet::ParameterError& e) {
     std::fprintf(stderr, "ratchet: parameter error: %s\n",

@@ -315,19 +315,54 @@ std::size_t read_snapshot_size(const std::string& path) {
   return dataset_rows(file, "radius", 1, path);
 }
 
+namespace {
+/// Column names as attribute `columns` of the file, one dataset per column under /group.
+void write_columns(hid_t f, const std::string& group_name, const dem::TimeSeries& s) {
+  std::string names;
+  for (const auto& c : s.columns) names += (names.empty() ? "" : ",") + c;
+  write_string_attribute(f, "columns", names);
+  Handle group(H5Gcreate2(f, group_name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               "HDF5: cannot create group " + group_name);
+  for (std::size_t c = 0; c < s.columns.size(); ++c) {
+    std::vector<double> col;
+    for (const auto& r : s.rows) col.push_back(r[c]);
+    write_dataset(group, s.columns[c], H5T_NATIVE_DOUBLE, col.data(), {col.size()});
+  }
+}
+} // namespace
+
 void write_time_series_h5(const std::string& path, const dem::TimeSeries& s) {
+  atomic_h5(path, [&](hid_t f) { write_columns(f, "series", s); });
+}
+
+void write_table_h5(const std::string& path,
+                    const std::vector<std::pair<std::string, std::string>>& attributes,
+                    const dem::TimeSeries& table) {
   atomic_h5(path, [&](hid_t f) {
-    std::string names;
-    for (const auto& c : s.columns) names += (names.empty() ? "" : ",") + c;
-    write_string_attribute(f, "columns", names);
-    Handle group(H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                 "HDF5: cannot create group series");
-    for (std::size_t c = 0; c < s.columns.size(); ++c) {
-      std::vector<double> col;
-      for (const auto& r : s.rows) col.push_back(r[c]);
-      write_dataset(group, s.columns[c], H5T_NATIVE_DOUBLE, col.data(), {col.size()});
-    }
+    for (const auto& [name, value] : attributes) write_string_attribute(f, name, value);
+    write_columns(f, "table", table);
   });
+}
+
+dem::TimeSeries read_time_series_h5(const std::string& path,
+                                    const std::vector<std::string>& columns) {
+  Handle f = open_for_reading(path);
+  dem::TimeSeries s;
+  s.columns = columns;
+  std::vector<std::vector<double>> data;
+  for (const auto& c : columns) {
+    std::size_t rows = 0;
+    data.push_back(read_doubles(f, "series/" + c, 1, path, rows));
+    if (rows != data.front().size())
+      throw std::runtime_error(path + ": column " + c + " has " + std::to_string(rows) +
+                               " rows, column " + columns.front() + " " +
+                               std::to_string(data.front().size()));
+  }
+  const std::size_t rows = data.empty() ? 0 : data.front().size();
+  s.rows.assign(rows, std::vector<double>(columns.size()));
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    for (std::size_t r = 0; r < rows; ++r) s.rows[r][c] = data[c][r];
+  return s;
 }
 
 void write_time_series_csv(const std::string& path, const dem::TimeSeries& s) {

@@ -7,6 +7,7 @@
 #include "dem/run.h"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ratchet::io {
@@ -27,6 +28,15 @@ std::size_t read_snapshot_size(const std::string& path);
 
 /// /columns (names, comma-separated attribute) and one dataset per column under /series.
 void write_time_series_h5(const std::string& path, const dem::TimeSeries& series);
+/// A table (one dataset per column under /table, the names as attribute `columns`) with string
+/// attributes on the file: the calibration's closures and their provenance.
+void write_table_h5(const std::string& path,
+                    const std::vector<std::pair<std::string, std::string>>& attributes,
+                    const dem::TimeSeries& table);
+/// The named columns of a file written by write_time_series_h5 (in the order asked for); errors
+/// name the file and the missing or malformed column.
+dem::TimeSeries read_time_series_h5(const std::string& path,
+                                    const std::vector<std::string>& columns);
 /// CSV with a header line.
 void write_time_series_csv(const std::string& path, const dem::TimeSeries& series);
 

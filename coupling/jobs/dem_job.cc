@@ -123,6 +123,15 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
   std::fflush(stdout);
   const DemResult result = run_->shake();
   const Status status = result.stopped_by_loss ? Status::grains_lost : Status::completed;
+  // A last checkpoint at the end, so that --resume with more cycles continues from there:
+  // like a periodic one after a list rebuild, and without the final snapshot, which a
+  // continuation writes again at its own end.
+  if (case_.run.checkpoint_interval > 0 && !result.stopped_by_loss) {
+    run_->system().rebuild();
+    dem::RunState state = run_->shaking().state();
+    --state.snapshots_written;
+    dem::write_checkpoint(out.file("checkpoint.bin").string(), system, state, definition());
+  }
   reporter_->write_results(result, status);
   return status;
 }

@@ -112,14 +112,15 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
     dir = opt.output_dir.empty() ? fs::path(job.default_output_directory())
                                  : fs::path(opt.output_dir);
   if (opt.validate_only) {
-    std::printf("%s: valid (%s)\n",
-                opt.resume              ? ("the run in " + dir.string()).c_str()
-                : opt.case_file.empty() ? "default case"
-                                        : opt.case_file.c_str(),
-                description.c_str());
+    if (opt.output_rank)
+      std::printf("%s: valid (%s)\n",
+                  opt.resume              ? ("the run in " + dir.string()).c_str()
+                  : opt.case_file.empty() ? "default case"
+                                          : opt.case_file.c_str(),
+                  description.c_str());
     return {};
   }
-  if (!opt.resume && fs::exists(dir) && !fs::is_empty(dir) && !opt.force)
+  if (!opt.resume && opt.output_rank && fs::exists(dir) && !fs::is_empty(dir) && !opt.force)
     throw ParameterError("output directory " + dir.string() +
                          " exists and is not empty (use --force to overwrite" +
                          (job.resumable() ? ", --resume to continue)" : ")"));
@@ -150,6 +151,15 @@ void write_failure_summary(Job& job, OutputFolder& out, const std::string& error
 
 } // namespace
 
+std::string checked_definition(Job& job, const JobOptions& opt) {
+  io::ParameterFile file;
+  job.declare(file);
+  parse(file, opt);
+  job.set_definition(definition_of(file, job.resume_changeable()));
+  job.prepare(opt.case_file.empty() ? "" : fs::path(opt.case_file).parent_path().string(), false);
+  return job.definition();
+}
+
 std::string job_parameters(Job& job, const JobOptions& opt) {
   io::ParameterFile file;
   job.declare(file);
@@ -161,26 +171,38 @@ int run_job(Job& job, const JobOptions& opt) {
   io::ParameterFile file;
   job.declare(file);
   fs::path dir;
+  int code = 0;
   try {
     dir = settle_input(job, file, opt);
   } catch (const ParameterError& e) {
-    std::fprintf(stderr, "ratchet: parameter error: %s\n", printable_line(e.what()).c_str());
-    return exit_code(Status::parameter_error);
+    // Only one rank of a job spread over MPI ranks reports (they all see the same input).
+    if (opt.output_rank)
+      std::fprintf(stderr, "ratchet: parameter error: %s\n", printable_line(e.what()).c_str());
+    code = exit_code(Status::parameter_error);
   }
-  if (opt.validate_only) return 0;
 
   // From here on the input is valid: open the folder and record the parameters (a resume
   // records the ones it changed). A forced rerun first removes what an earlier run wrote, so
   // no stale file is mistaken for new.
   std::unique_ptr<OutputFolder> out;
-  try {
-    out = std::make_unique<OutputFolder>(dir);
-    if (opt.force && !opt.resume) out->remove_recorded();
-    out->write("parameters.prm", file.print());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "ratchet: cannot prepare the output folder: %s\n",
-                 printable_line(e.what()).c_str());
-    return exit_code(Status::failed);
+  if (code == 0 && !opt.validate_only && opt.output_rank) try {
+      out = std::make_unique<OutputFolder>(dir);
+      if (opt.force && !opt.resume) out->remove_recorded();
+      out->write("parameters.prm", file.print());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ratchet: cannot prepare the output folder: %s\n",
+                   printable_line(e.what()).c_str());
+      code = exit_code(Status::failed);
+    }
+  code = job.agree(code);
+  if (code != 0 || opt.validate_only) return code;
+  if (!opt.output_rank) {
+    try {
+      return exit_code(job.compute(opt));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ratchet: run failed: %s\n", printable_line(e.what()).c_str());
+      return exit_code(Status::failed);
+    }
   }
   try {
     return exit_code(job.run(*out, opt));

@@ -47,6 +47,13 @@ public:
   virtual void check_resume(const std::filesystem::path& /*dir*/) {}
   /// Run and write the results into `out`. Throws on a runtime failure.
   virtual Status run(OutputFolder& out, const JobOptions& options) = 0;
+  /// Every rank's outcome of input checks and folder preparation (0 or an exit code), so that
+  /// all ranks of a job spread over MPI go on or stop together: returns the worst of them.
+  /// One process: `code` itself.
+  virtual int agree(int code) { return code; }
+  /// On a rank that writes nothing (JobOptions::output_rank false): take part in the work of
+  /// a job spread over MPI ranks. Only such jobs override it.
+  virtual Status compute(const JobOptions& /*options*/) { return Status::failed; }
   /// After a runtime failure: write what helps to understand it (failed state, partial
   /// series) and add to the summary, which the scaffold writes.
   virtual void write_failure(OutputFolder& /*out*/, io::Json& /*summary*/) {}
@@ -62,6 +69,12 @@ private:
 
 /// Everything between the command line and the job: returns the exit code.
 int run_job(Job& job, const JobOptions& options);
+
+/// Parse and check a job's case as run_job would (declare, case file, --set, prepare) without
+/// writing anything, and return its definition(): for a job run from inside another (the
+/// calibration's short runs) that must know a run's identity before running it. Throws
+/// ParameterError.
+std::string checked_definition(Job& job, const JobOptions& options);
 
 /// The documented parameter file: defaults, then the case file and --set overrides applied.
 std::string job_parameters(Job& job, const JobOptions& options);

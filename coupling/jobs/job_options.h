@@ -15,6 +15,9 @@ struct JobOptions {
   bool force = false;                 ///< reuse an existing output folder
   bool quiet = false;                 ///< no progress lines
   bool validate_only = false;         ///< check the case, write nothing, run nothing
+  /// False on the MPI ranks that only compute (a calibration's runs): they check the input
+  /// as rank 0 does but write no output folder (Job::compute instead of Job::run).
+  bool output_rank = true;
 };
 
 } // namespace ratchet

@@ -2,7 +2,8 @@
 # Tests of the bridge: parameter files, I/O, jobs and the executable's contract.
 ratchet_add_tests(coupling_unit_tests LABEL unit DEALII LIBS ratchet_jobs
   SOURCES test_bad_input.cc test_hdf5_output.cc test_length_unit.cc test_continuum_job.cc
-          test_library_runs.cc test_dem_output.cc test_xdmf.cc test_case_validation.cc)
+          test_library_runs.cc test_dem_output.cc test_xdmf.cc test_case_validation.cc
+          test_calibration_fits.cc test_calibrate_job.cc)
 
 # The executable's contract: each command line gives exactly its documented exit code.
 function(cli_test name code)
@@ -21,3 +22,10 @@ cli_test(missing_value 2 dem --set)
 cli_test(bad_parameter 2 dem --set "shaking/frequency=-1" --validate)
 cli_test(unknown_parameter 2 continuum --set "shaking/no such=1" --validate)
 cli_test(valid_default 0 dem --validate)
+
+# A calibration spread over two MPI ranks gives the table of one rank.
+add_test(NAME coupling/CalibrateRanks.OneAndTwoRanksGiveTheSameTable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_ranks.sh $<TARGET_FILE:ratchet>
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibrate_ranks)
+set_tests_properties(coupling/CalibrateRanks.OneAndTwoRanksGiveTheSameTable
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)

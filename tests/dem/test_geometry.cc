@@ -234,5 +234,34 @@ TEST(Geometry, ShakenAt130RpmLosesNoGrain) {
   EXPECT_LT(z_max, c.wall_height);
 }
 
+TEST(Geometry, LayeredInsertionPutsEverySmallGrainBelowEveryBigOne) {
+  // The start of a calibration run: big over small, as the rapid vertical sorting leaves the
+  // bed (and in a periodic channel, where the insertion also tests the images).
+  for (bool periodic : {false, true}) {
+    ChannelParameters c;
+    c.sections = 1;
+    c.periodic = periodic;
+    const ChannelGeometry geo(c);
+    SpeciesParameters sp;
+    sp.small_count = 250, sp.big_count = 91;
+    ContactParameters cp;
+    IntegrationParameters ip;
+    ShakingParameters sh;
+    DemSystem sys(sp, cp, geo, ip, sh);
+    InitialStateParameters init;
+    init.source = "layered";
+    insert_random(sys, sp, init);
+    const GrainStore& g = sys.grains();
+    ASSERT_EQ(g.size(), 341u);
+    double top_small = 0, bottom_big = 1e9;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (g.species[i] == small) top_small = std::max(top_small, g.z[i] + g.radius[i]);
+      if (g.species[i] == big) bottom_big = std::min(bottom_big, g.z[i] - g.radius[i]);
+      EXPECT_TRUE(geo.contains(g.x[i], g.y[i]));
+    }
+    EXPECT_LE(top_small, bottom_big) << "periodic " << periodic;
+  }
+}
+
 } // namespace
 } // namespace ratchet::dem

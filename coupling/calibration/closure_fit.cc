@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+#include "coupling/calibration/closure_fit.h"
+
+#include "coupling/base/least_squares.h"
+
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+namespace ratchet {
+
+namespace {
+
+/// Standard error of g(theta) by linear propagation, sqrt(J C J^T), with J by central
+/// differences (theta's entries are of order one or smaller; steps relative to their size).
+double propagated_error(const std::function<double(const std::vector<double>&)>& g,
+                        const std::vector<double>& theta,
+                        const std::vector<std::vector<double>>& covariance) {
+  const std::size_t n = theta.size();
+  std::vector<double> jac(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double h = 1e-6 * std::max(1e-3, std::abs(theta[i]));
+    auto up = theta, down = theta;
+    up[i] += h, down[i] -= h;
+    jac[i] = (g(up) - g(down)) / (2 * h);
+  }
+  double var = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) var += jac[i] * covariance[i][j] * jac[j];
+  return std::sqrt(std::max(0.0, var));
+}
+
+/// Error-weighted mean of estimates (inverse-variance weights); NaN estimates are skipped.
+Estimate weighted_mean(const std::vector<Estimate>& v) {
+  double sw = 0, swx = 0;
+  int n = 0;
+  for (const auto& e : v) {
+    if (!std::isfinite(e.value) || !(e.error > 0)) continue;
+    const double w = 1 / (e.error * e.error);
+    sw += w, swx += w * e.value, ++n;
+  }
+  Estimate m;
+  m.blocks = n;
+  if (n == 0) return m;
+  m.value = swx / sw;
+  m.error = 1 / std::sqrt(sw);
+  return m;
+}
+
+struct DriftFit {
+  Estimate intercept, own, cross; ///< c_l, m_ll, m_l(other)
+  std::vector<double> theta;      ///< c, m_b-force, m_s-force
+  std::vector<std::vector<double>> covariance;
+  double linearity = 0;
+};
+
+/// u = c + m_F_b F_b + m_F_s F_s for one layer; errors inflated by sqrt(reduced chi^2) when
+/// that exceeds one (a nonlinearity or underestimated block errors widens the bars).
+DriftFit fit_drift(const std::vector<CalibrationPoint>& points,
+                   const std::vector<PointMeasurement>& measured, bool big) {
+  std::vector<std::vector<double>> design;
+  std::vector<double> y, sigma;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Estimate& u = big ? measured[k].drift_big : measured[k].drift_small;
+    design.push_back({1.0, points[k].force_big, points[k].force_small});
+    y.push_back(u.value);
+    sigma.push_back(u.error);
+  }
+  const WeightedFit f = weighted_least_squares(design, y, sigma);
+  const double inflation = f.dof > 0 ? std::sqrt(std::max(1.0, f.reduced_chi2())) : 1.0;
+  DriftFit d;
+  d.theta = f.coefficients;
+  d.covariance = f.covariance;
+  for (auto& row : d.covariance)
+    for (auto& c : row) c *= inflation * inflation;
+  auto est = [&](int j) {
+    return Estimate{
+        d.theta[static_cast<std::size_t>(j)],
+        std::sqrt(d.covariance[static_cast<std::size_t>(j)][static_cast<std::size_t>(j)]),
+        static_cast<int>(points.size())};
+  };
+  d.intercept = est(0);
+  d.own = est(big ? 1 : 2);
+  d.cross = est(big ? 2 : 1);
+  d.linearity = f.reduced_chi2();
+  return d;
+}
+
+} // namespace
+
+FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
+                               const std::vector<PointMeasurement>& measured,
+                               double big_weight_per_area, double target_relative_error) {
+  if (points.size() != measured.size() || points.size() < 3)
+    throw std::invalid_argument("calibration at " + std::to_string(rpm) +
+                                " rpm: fewer than three runs to fit");
+  FrequencyClosures c;
+  c.rpm = rpm;
+  c.runs = static_cast<int>(points.size());
+  c.window_cycles = measured.front().to_cycle - measured.front().from_cycle;
+  const DriftFit b = fit_drift(points, measured, true), s = fit_drift(points, measured, false);
+  c.mobility_big = b.own;
+  c.mobility_small = s.own;
+  c.cross_big_small = b.cross;
+  c.cross_small_big = s.cross;
+  c.linearity_big = b.linearity;
+  c.linearity_small = s.linearity;
+
+  // All six coefficients in one vector with a block-diagonal covariance (independent fits):
+  // theta = (c_b, m_bb, m_bs, c_s, m_sb, m_ss).
+  std::vector<double> theta = b.theta;
+  theta.insert(theta.end(), s.theta.begin(), s.theta.end());
+  std::vector<std::vector<double>> cov(6, std::vector<double>(6, 0.0));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      cov[i][j] = b.covariance[i][j], cov[i + 3][j + 3] = s.covariance[i][j];
+  auto estimate = [&](const std::function<double(const std::vector<double>&)>& g) {
+    return Estimate{g(theta), propagated_error(g, theta, cov), c.runs};
+  };
+  c.wall_force_big = estimate([](const std::vector<double>& t) { return t[0] / t[1]; });
+  c.wall_force_small = estimate([](const std::vector<double>& t) { return t[3] / t[5]; });
+  // M f = c with M = [[m_bb, m_bs], [m_sb, m_ss]] (Cramer's rule).
+  c.stall_force_big = estimate([](const std::vector<double>& t) {
+    return (t[0] * t[5] - t[2] * t[3]) / (t[1] * t[5] - t[2] * t[4]);
+  });
+  c.stall_force_small = estimate([](const std::vector<double>& t) {
+    return (t[1] * t[3] - t[4] * t[0]) / (t[1] * t[5] - t[2] * t[4]);
+  });
+
+  std::vector<Estimate> db, ds, p;
+  for (const auto& m : measured) {
+    db.push_back(m.diffusion_big);
+    ds.push_back(m.diffusion_small);
+    p.push_back(m.pressure);
+  }
+  c.diffusion_big = weighted_mean(db);
+  c.diffusion_small = weighted_mean(ds);
+  c.pressure = weighted_mean(p);
+  c.pressure_factor = Estimate{c.pressure.value / big_weight_per_area,
+                               c.pressure.error / big_weight_per_area, c.pressure.blocks};
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (points[k].force_big == 0 && points[k].force_small == 0)
+      c.push_big = measured[k].push_big, c.push_small = measured[k].push_small;
+
+  const std::pair<const char*, const Estimate*> tabulated[] = {
+      {"wall_force_big", &c.wall_force_big},  {"wall_force_small", &c.wall_force_small},
+      {"mobility_big", &c.mobility_big},      {"mobility_small", &c.mobility_small},
+      {"diffusion_big", &c.diffusion_big},    {"diffusion_small", &c.diffusion_small},
+      {"pressure_factor", &c.pressure_factor}};
+  c.worst_relative_error = 0;
+  for (const auto& [name, e] : tabulated) {
+    const double r = std::isfinite(e->relative_error()) ? e->relative_error() : INFINITY;
+    if (r >= c.worst_relative_error || c.worst_closure.empty())
+      c.worst_relative_error = r, c.worst_closure = name;
+  }
+  c.converged = c.worst_relative_error <= target_relative_error;
+  return c;
+}
+
+} // namespace ratchet

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The closures of one frequency from its calibration runs. In the periodic cell the layers are
+// uniform, so the continuum model's drift is u_l = m_l (f_l + F_l) for an imposed force F_l.
+// The drifts of all runs are fitted, per layer, by weighted least squares as
+//   u_b = c_b + m_bb F_b + m_bs F_s,   u_s = c_s + m_sb F_b + m_ss F_s,
+// which gives the mobilities m_l = m_ll, the cross-coupling m_bs, m_sb, the wall force
+// f_l = c_l / m_ll (the push that reproduces the free drift with the diagonal mobility the
+// continuum uses), the stall forces M^-1 c and a linearity measure (reduced chi^2). Remixing
+// D_l and the interfacial pressure are means over the runs; kappa_P = P / (rho_b g h_b).
+
+#include "coupling/base/block_average.h"
+#include "coupling/calibration/calibration_point.h"
+
+#include <string>
+#include <vector>
+
+namespace ratchet {
+
+struct FrequencyClosures {
+  double rpm = 0;
+  Estimate wall_force_big, wall_force_small; ///< f_l = c_l / m_ll [g]
+  Estimate mobility_big, mobility_small;     ///< m_ll [sqrt(d_s/g)]
+  /// m_bs: drift of the big layer per force on the small one; m_sb the other way round.
+  Estimate cross_big_small, cross_small_big;
+  Estimate stall_force_big, stall_force_small; ///< the forces that stop both layers, M^-1 c [g]
+  Estimate diffusion_big, diffusion_small;     ///< [d_s sqrt(g d_s)]
+  Estimate pressure;                           ///< interfacial pressure [rho_s g d_s]
+  Estimate pressure_factor;                    ///< kappa_P = P / (rho_b g h_b) [-]
+  Estimate push_big, push_small; ///< wall push per unit mass measured in the unforced run [g]
+  double linearity_big = 0, linearity_small = 0; ///< reduced chi^2 of the drift fits
+  int runs = 0;
+  double window_cycles = 0; ///< averaging window of each run
+  /// The closure with the largest relative error among those the table holds, and its error.
+  std::string worst_closure;
+  double worst_relative_error = 0;
+  bool converged = false; ///< every tabulated closure within the target relative error
+};
+
+/// `big_weight_per_area`: rho_b g h_b of the cell, the weight of its big grains over its base
+/// area [rho_s g d_s]. Throws std::invalid_argument when the runs do not determine the fit (fewer
+/// than three force settings, errors that are not positive).
+FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
+                               const std::vector<PointMeasurement>& measured,
+                               double big_weight_per_area, double target_relative_error);
+
+} // namespace ratchet

@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+#include "coupling/jobs/calibrate_job.h"
+
+#include "coupling/base/parameter_error.h"
+#include "coupling/base/wall_clock.h"
+#include "coupling/calibration/ranks.h"
+#include "coupling/calibration/run_cache.h"
+#include "coupling/io/hdf5_output.h"
+#include "coupling/io/json.h"
+#include "coupling/jobs/calibrate_report.h"
+#include "coupling/jobs/dem_job.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fcntl.h>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace ratchet {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Sends the process's stdout and stderr to a file while it lives: a short run's own lines
+/// go to the log in its folder, the calibration's progress stays on the terminal.
+class OutputToFile {
+public:
+  explicit OutputToFile(const fs::path& path) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) return; // the run then writes to the terminal, which loses nothing
+    for (int k = 0; k < 2; ++k) {
+      saved_[k] = dup(kStreams[k]);
+      if (saved_[k] >= 0) dup2(fd, kStreams[k]);
+    }
+    close(fd);
+  }
+  ~OutputToFile() {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    for (int k = 0; k < 2; ++k)
+      if (saved_[k] >= 0) {
+        dup2(saved_[k], kStreams[k]);
+        close(saved_[k]);
+      }
+  }
+  OutputToFile(const OutputToFile&) = delete;
+  OutputToFile& operator=(const OutputToFile&) = delete;
+
+private:
+  static constexpr int kStreams[2] = {STDOUT_FILENO, STDERR_FILENO};
+  int saved_[2] = {-1, -1};
+};
+
+/// The warnings a finished run's summary.json lists (settling not converged, ...).
+std::vector<std::string> run_warnings(const fs::path& dir) {
+  std::vector<std::string> w;
+  try {
+    const io::Json j = io::read_json((dir / "summary.json").string());
+    if (j.contains("warnings") && j["warnings"].is_array())
+      for (const auto& x : j["warnings"])
+        if (x.is_string()) w.push_back(x.get<std::string>());
+  } catch (const std::exception&) {
+  }
+  return w;
+}
+
+} // namespace
+
+void CalibrateJob::declare(ParameterRegistry& r) {
+  scene_.declare(r);
+  calibration_.declare(r);
+}
+
+std::string CalibrateJob::default_output_directory() const {
+  return calibration_.output_directory;
+}
+
+std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resuming*/) {
+  const dem::ChannelGeometry geometry = scene_.prepare();
+  calibration_.check();
+  scene_values_ = parse_definition(definition());
+  // The cell's big grains over its base area: the weight rho_b g h_b that kappa_P divides.
+  const auto& grains = scene_.experiment.grains;
+  const double cell_area =
+      geometry.area(0, geometry.length()) * calibration_.sections / geometry.sections();
+  const double cell_big =
+      std::lround(double(grains.big_count) * calibration_.sections / geometry.sections());
+  if (cell_big < 1 ||
+      std::lround(double(grains.small_count) * calibration_.sections / geometry.sections()) < 1)
+    throw ParameterError("calibration/sections = " + std::to_string(calibration_.sections) +
+                         ": the periodic cell would hold no small or no big grains (scaled from "
+                         "grains/small count and grains/big count; allowed: a cell with both)");
+  big_weight_per_area_ = cell_big * grains.mass(dem::big) / cell_area;
+  // Every run's case is checked now, so that a bad combination fails before the first run.
+  for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
+    const CalibrationPoint p{rpm, calibration_.body_forces.back(), 0};
+    std::string key;
+    DemJob probe;
+    try {
+      checked_definition(
+          probe,
+          point_options(p, calibration_.transient_cycles + calibration_.max_window_cycles, key));
+    } catch (const ParameterError& e) {
+      throw ParameterError("the calibration run at " + p.label() + ": " + e.what());
+    }
+  }
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "%zu frequencies %g-%g rpm, %zu runs each in a periodic cell of %d section(s)",
+                calibration_.frequencies.size(), calibration_.frequencies.front(),
+                calibration_.frequencies.back(), design_points(0, calibration_.body_forces).size(),
+                calibration_.sections);
+  return text;
+}
+
+JobOptions CalibrateJob::point_options(const CalibrationPoint& p, double cycles,
+                                       std::string& key) const {
+  JobOptions o;
+  o.overrides = point_overrides(scene_values_, calibration_, p, cycles);
+  DemJob probe;
+  key = run_key(checked_definition(probe, o));
+  o.output_dir = (fs::path(calibration_.cache_directory) / ("run-" + key)).string();
+  return o;
+}
+
+CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles, bool cached_only) {
+  CalibrationRun r;
+  r.point = p;
+  JobOptions o = point_options(p, cycles, r.key);
+  const fs::path dir = o.output_dir;
+  const CachedRun cached = inspect_cached_run(dir, cycles);
+  const double t0 = wall_now();
+  if (cached.state != CachedRun::State::complete) {
+    if (cached_only)
+      throw std::runtime_error("the calibration run at " + p.label() + " is missing from " +
+                               dir.string() + " after the rank that ran it finished");
+    fs::create_directories(dir);
+    if (cached.state == CachedRun::State::resumable) {
+      char text[40];
+      std::snprintf(text, sizeof text, "run/cycles=%.17g", cycles);
+      o.overrides = {text};
+      o.resume = true;
+    } else {
+      o.force = true;
+    }
+    o.quiet = true; // its progress lines would only fill the log
+    int rc = 0;
+    {
+      OutputToFile log(dir / "log.txt");
+      DemJob job;
+      rc = run_job(job, o);
+    }
+    if (rc != 0)
+      throw std::runtime_error("the calibration run at " + p.label() + " failed (exit code " +
+                               std::to_string(rc) + "): see " + (dir / "log.txt").string() +
+                               " and " + (dir / "summary.json").string());
+    r.source = cached.state == CachedRun::State::resumable ? "extended" : "ran";
+    r.cycles_run = cycles - cached.cycles;
+  } else {
+    r.source = "cached";
+  }
+  r.seconds = wall_now() - t0;
+  r.warnings = run_warnings(dir);
+  const dem::TimeSeries series = io::read_time_series_h5((dir / "time_series.h5").string(),
+                                                         measured_columns(calibration_.sections));
+  r.measured = measure_point(series, calibration_.sections, calibration_.transient_cycles, cycles,
+                             calibration_.block_cycles);
+  return r;
+}
+
+int CalibrateJob::agree(int code) {
+  return ranks::max(code);
+}
+
+Status CalibrateJob::compute(const JobOptions& opt) {
+  calibrate(opt);
+  return Status::completed;
+}
+
+Status CalibrateJob::run(OutputFolder& out, const JobOptions& opt) {
+  const double start = wall_now();
+  calibrate(opt);
+  CalibrationReport report;
+  report.case_file = opt.case_file;
+  report.scene = scene_values_;
+  report.calibration = calibration_;
+  for (const auto& f : plan_) {
+    report.closures.push_back(f.closures);
+    for (const auto& r : f.runs) report.runs.push_back(r);
+  }
+  report.ranks = ranks::size();
+  report.wall_seconds = wall_now() - start;
+  write_calibration_report(out, report);
+  std::size_t warned = 0;
+  const std::vector<std::string>* first = nullptr;
+  for (const auto& r : report.runs)
+    if (!r.warnings.empty()) ++warned, first = first ? first : &r.warnings;
+  if (warned > 0)
+    std::fprintf(stderr,
+                 "ratchet: warning: %zu of %zu calibration runs reported warnings (listed in "
+                 "summary.json), the first: %s\n",
+                 warned, report.runs.size(), first->front().c_str());
+  std::printf("closure table: %s (%zu of %zu frequencies within %.0f %%), %.1f s\n",
+              out.file("closures.csv").c_str(), report.converged_count(), plan_.size(),
+              100 * calibration_.target_relative_error, report.wall_seconds);
+  return Status::completed;
+}
+
+void CalibrateJob::calibrate(const JobOptions& opt) {
+  if (ranks::size() == 1) return calibrate_rounds(opt);
+  // A failure on one rank would leave the others waiting at the next barrier.
+  try {
+    calibrate_rounds(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: rank %d: %s\n", ranks::rank(), printable_line(e.what()).c_str());
+    ranks::abort(1);
+  }
+}
+
+void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
+  const double start = wall_now();
+  const int rank = ranks::rank(), size = ranks::size();
+  const bool talk = !opt.quiet && rank == 0;
+  plan_.clear();
+  for (double rpm : calibration_.frequencies)
+    plan_.push_back({rpm,
+                     calibration_.window_cycles,
+                     design_points(rpm, calibration_.body_forces),
+                     {},
+                     {},
+                     false});
+  if (rank == 0) fs::create_directories(calibration_.cache_directory);
+  if (talk)
+    std::printf("Ratchet calibrate: %zu frequencies x %zu runs on %d rank(s), cache %s\n",
+                plan_.size(), plan_.front().points.size(), size,
+                calibration_.cache_directory.c_str());
+
+  // Progress of this rank in cycles: its runs still to do in the round, at its cost per cycle.
+  double cycles_run = 0, seconds_running = 0;
+  for (int round = 1;; ++round) {
+    struct Item {
+      Frequency* f;
+      std::size_t point;
+    };
+    std::vector<Item> items;
+    for (auto& f : plan_)
+      if (!f.done)
+        for (std::size_t k = 0; k < f.points.size(); ++k) items.push_back({&f, k});
+    if (items.empty()) break;
+    // Round robin over the ranks; then each rank reads the others' runs from the cache.
+    std::vector<CalibrationRun> runs(items.size());
+    std::vector<double> shared(3 * items.size(), 0.0); // source code, seconds, cycles run
+    const std::size_t mine = (items.size() + size - 1 - rank) / size;
+    std::size_t done_here = 0;
+    for (std::size_t k = rank; k < items.size(); k += size) {
+      const Frequency& f = *items[k].f;
+      const double cycles = calibration_.transient_cycles + f.window;
+      CalibrationRun& r = runs[k] = run_point(f.points[items[k].point], cycles, false);
+      ++done_here;
+      seconds_running += r.seconds;
+      cycles_run += r.cycles_run;
+      shared[3 * k] = r.source == "ran" ? 1 : r.source == "extended" ? 2 : 0;
+      shared[3 * k + 1] = r.seconds, shared[3 * k + 2] = r.cycles_run;
+      const double per_cycle = cycles_run > 0 ? seconds_running / cycles_run : 0;
+      if (talk)
+        std::printf("[calibrate] round %d  run %zu/%zu%s  %s  %s  u_b = %+.4f +- %.4f  u_s = "
+                    "%+.4f +- %.4f  elapsed %s  ETA %s\n",
+                    round, done_here, mine, size > 1 ? " of rank 0" : "", r.point.label().c_str(),
+                    r.source.c_str(), r.measured.drift_big.value, r.measured.drift_big.error,
+                    r.measured.drift_small.value, r.measured.drift_small.error,
+                    clock_text(wall_now() - start).c_str(),
+                    clock_text(per_cycle * (mine - done_here) * cycles).c_str());
+    }
+    ranks::barrier();
+    ranks::sum(shared);
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      if (static_cast<int>(k % size) == rank) continue;
+      const Frequency& f = *items[k].f;
+      runs[k] = run_point(f.points[items[k].point], calibration_.transient_cycles + f.window, true);
+      runs[k].source = shared[3 * k] == 1 ? "ran" : shared[3 * k] == 2 ? "extended" : "cached";
+      runs[k].seconds = shared[3 * k + 1], runs[k].cycles_run = shared[3 * k + 2];
+    }
+    for (auto& f : plan_)
+      if (!f.done) f.runs.clear();
+    for (std::size_t k = 0; k < items.size(); ++k) items[k].f->runs.push_back(runs[k]);
+
+    for (auto& f : plan_) {
+      if (f.done) continue;
+      std::vector<PointMeasurement> measured;
+      for (const auto& r : f.runs) measured.push_back(r.measured);
+      f.closures = fit_closures(f.rpm, f.points, measured, big_weight_per_area_,
+                                calibration_.target_relative_error);
+      const bool capped = f.window >= calibration_.max_window_cycles - 1e-9;
+      if (talk)
+        std::printf("[calibrate] N = %g rpm, window %g cycles: m_b = %.4g +- %.2g, m_s = %.4g "
+                    "+- %.2g, f_b = %.4g +- %.2g, f_s = %.4g +- %.2g; worst %s %.1f %%%s\n",
+                    f.rpm, f.window, f.closures.mobility_big.value, f.closures.mobility_big.error,
+                    f.closures.mobility_small.value, f.closures.mobility_small.error,
+                    f.closures.wall_force_big.value, f.closures.wall_force_big.error,
+                    f.closures.wall_force_small.value, f.closures.wall_force_small.error,
+                    f.closures.worst_closure.c_str(), 100 * f.closures.worst_relative_error,
+                    f.closures.converged ? " (target met)"
+                    : capped             ? " (cap reached)"
+                                         : " (extending)");
+      if (f.closures.converged || capped)
+        f.done = true;
+      else
+        f.window = std::min(calibration_.max_window_cycles, 2 * f.window);
+    }
+  }
+}
+
+} // namespace ratchet

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+#include "coupling/jobs/calibrate_report.h"
+
+#include "coupling/io/hdf5_output.h"
+#include "coupling/io/json.h"
+#include "coupling/version.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace ratchet {
+
+namespace {
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char text[40];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
+}
+
+/// The columns of calibration.csv / calibration.h5 after `frequency`.
+struct Column {
+  std::string name;
+  std::function<double(const FrequencyClosures&)> value;
+};
+
+std::vector<Column> closure_columns() {
+  std::vector<Column> c;
+  auto estimate = [&](const std::string& name, Estimate FrequencyClosures::*e) {
+    c.push_back({name, [e](const FrequencyClosures& f) { return (f.*e).value; }});
+    c.push_back({name + "_error", [e](const FrequencyClosures& f) { return (f.*e).error; }});
+  };
+  estimate("wall_force_big", &FrequencyClosures::wall_force_big);
+  estimate("wall_force_small", &FrequencyClosures::wall_force_small);
+  estimate("mobility_big", &FrequencyClosures::mobility_big);
+  estimate("mobility_small", &FrequencyClosures::mobility_small);
+  estimate("diffusion_big", &FrequencyClosures::diffusion_big);
+  estimate("diffusion_small", &FrequencyClosures::diffusion_small);
+  estimate("pressure_factor", &FrequencyClosures::pressure_factor);
+  estimate("cross_big_small", &FrequencyClosures::cross_big_small);
+  estimate("cross_small_big", &FrequencyClosures::cross_small_big);
+  estimate("stall_force_big", &FrequencyClosures::stall_force_big);
+  estimate("stall_force_small", &FrequencyClosures::stall_force_small);
+  estimate("push_big", &FrequencyClosures::push_big);
+  estimate("push_small", &FrequencyClosures::push_small);
+  estimate("pressure", &FrequencyClosures::pressure);
+  c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
+  c.push_back({"linearity_small", [](const FrequencyClosures& f) { return f.linearity_small; }});
+  c.push_back({"runs", [](const FrequencyClosures& f) { return double(f.runs); }});
+  c.push_back({"window_cycles", [](const FrequencyClosures& f) { return f.window_cycles; }});
+  c.push_back(
+      {"worst_relative_error", [](const FrequencyClosures& f) { return f.worst_relative_error; }});
+  c.push_back({"converged", [](const FrequencyClosures& f) { return f.converged ? 1.0 : 0.0; }});
+  return c;
+}
+
+/// The table the continuum reads: a closure that cannot be negative (mobility, remixing)
+/// and came out negative within its noise is written as 0.
+std::string closures_csv(const CalibrationReport& r) {
+  std::ostringstream s;
+  s << "# Closures from 'ratchet calibrate' (Ratchet " << kVersion << ") of "
+    << (r.case_file.empty() ? "the default case" : r.case_file)
+    << ". Standard errors, cross-coupling and runs: calibration.csv.\n";
+  s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
+       "diffusion_small,pressure_factor\n";
+  for (const auto& f : r.closures) {
+    const double values[] = {f.wall_force_big.value,
+                             f.wall_force_small.value,
+                             std::max(0.0, f.mobility_big.value),
+                             std::max(0.0, f.mobility_small.value),
+                             std::max(0.0, f.diffusion_big.value),
+                             std::max(0.0, f.diffusion_small.value),
+                             std::max(0.0, f.pressure_factor.value)};
+    s << csv_number(f.rpm);
+    for (double v : values) s << "," << csv_number(v);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string calibration_csv(const CalibrationReport& r) {
+  const auto columns = closure_columns();
+  std::ostringstream s;
+  s << "frequency";
+  for (const auto& c : columns) s << "," << c.name;
+  s << "\n";
+  for (const auto& f : r.closures) {
+    s << csv_number(f.rpm);
+    for (const auto& c : columns) s << "," << csv_number(c.value(f));
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string runs_csv(const CalibrationReport& r) {
+  std::ostringstream s;
+  s << "frequency,force_big,force_small,drift_big,drift_big_error,drift_small,drift_small_error,"
+       "diffusion_big,diffusion_big_error,diffusion_small,diffusion_small_error,push_big,"
+       "push_big_error,push_small,push_small_error,pressure,pressure_error,from_cycle,"
+       "to_cycle,source,key,seconds,warnings\n";
+  for (const auto& run : r.runs) {
+    const auto& m = run.measured;
+    s << csv_number(run.point.rpm) << "," << csv_number(run.point.force_big) << ","
+      << csv_number(run.point.force_small);
+    for (const Estimate* e : {&m.drift_big, &m.drift_small, &m.diffusion_big, &m.diffusion_small,
+                              &m.push_big, &m.push_small, &m.pressure})
+      s << "," << csv_number(e->value) << "," << csv_number(e->error);
+    s << "," << csv_number(m.from_cycle) << "," << csv_number(m.to_cycle) << "," << run.source
+      << "," << run.key << "," << csv_number(run.seconds) << "," << run.warnings.size() << "\n";
+  }
+  return s.str();
+}
+
+std::string list_text(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ", ") + csv_number(x);
+  return s;
+}
+
+} // namespace
+
+std::size_t CalibrationReport::converged_count() const {
+  return static_cast<std::size_t>(
+      std::count_if(closures.begin(), closures.end(), [](const auto& f) { return f.converged; }));
+}
+
+double fluidised_from_rpm(const std::vector<FrequencyClosures>& closures, bool big) {
+  double from = NAN;
+  for (auto it = closures.rbegin(); it != closures.rend(); ++it) {
+    const Estimate& m = big ? it->mobility_big : it->mobility_small;
+    if (!(m.value - 2 * m.error > 0)) break;
+    from = it->rpm;
+  }
+  return from;
+}
+
+void write_calibration_report(OutputFolder& out, const CalibrationReport& r) {
+  out.write("closures.csv", closures_csv(r));
+  out.write("calibration.csv", calibration_csv(r));
+  out.write("runs.csv", runs_csv(r));
+
+  dem::TimeSeries table;
+  table.columns = {"frequency"};
+  const auto columns = closure_columns();
+  for (const auto& c : columns) table.columns.push_back(c.name);
+  for (const auto& f : r.closures) {
+    std::vector<double> row{f.rpm};
+    for (const auto& c : columns) row.push_back(c.value(f));
+    table.rows.push_back(row);
+  }
+  std::string scene, keys;
+  for (const auto& [name, value] : r.scene) scene += name + " = " + value + "\n";
+  for (const auto& run : r.runs) keys += run.key + "\n";
+  const auto& c = r.calibration;
+  io::write_table_h5(out.file("calibration.h5").string(),
+                     {{"ratchet_version", kVersion},
+                      {"case_file", r.case_file.empty() ? "(default case)" : r.case_file},
+                      {"parameters", scene},
+                      {"body_forces", list_text(c.body_forces)},
+                      {"run_keys", keys},
+                      {"cache_directory", c.cache_directory},
+                      {"wall_seconds", csv_number(r.wall_seconds)}},
+                     table);
+
+  io::Json j;
+  j["status"] = "completed";
+  j["ratchet_version"] = kVersion;
+  j["case_file"] = r.case_file;
+  j["frequencies"] = c.frequencies;
+  j["body_forces"] = c.body_forces;
+  j["target_relative_error"] = c.target_relative_error;
+  j["converged"] = r.converged_count();
+  io::Json per = io::Json::array();
+  for (const auto& f : r.closures)
+    per.push_back({{"frequency", f.rpm},
+                   {"converged", f.converged},
+                   {"window_cycles", f.window_cycles},
+                   {"worst_closure", f.worst_closure},
+                   {"worst_relative_error", f.worst_relative_error}});
+  j["per_frequency"] = per;
+  auto threshold = [](double v) { return std::isfinite(v) ? io::Json(v) : io::Json(nullptr); };
+  j["fluidised_from_rpm"] = {{"big", threshold(fluidised_from_rpm(r.closures, true))},
+                             {"small", threshold(fluidised_from_rpm(r.closures, false))}};
+  std::map<std::string, int> sources;
+  double run_seconds = 0;
+  for (const auto& run : r.runs) ++sources[run.source], run_seconds += run.seconds;
+  j["runs"] = {{"total", r.runs.size()},
+               {"ran", sources["ran"]},
+               {"extended", sources["extended"]},
+               {"cached", sources["cached"]}};
+  io::Json warnings = io::Json::array();
+  for (const auto& run : r.runs)
+    for (const auto& w : run.warnings) warnings.push_back(run.point.label() + ": " + w);
+  j["warnings"] = warnings;
+  j["ranks"] = r.ranks;
+  j["wall_seconds"] = {{"total", r.wall_seconds}, {"runs", run_seconds}};
+  j["files"] = {"closures.csv", "calibration.csv", "runs.csv", "calibration.h5"};
+  out.write("summary.json", j.dump(2) + "\n");
+}
+
+} // namespace ratchet

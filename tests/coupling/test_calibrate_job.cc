@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// `ratchet calibrate` end to end on a tiny scene: the periodic cell's runs, the closure table
+// the continuum model then reads, the cache (a rerun runs nothing and writes the same table; a
+// longer frequency list runs only the new points), and the short runs' case.
+#include "continuum/closures.h"
+#include "coupling/calibration/calibration_point.h"
+#include "coupling/io/json.h"
+#include "coupling/jobs/calibrate_job.h"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+
+namespace ratchet {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A scene of 120 + 44 grains in 1 section and soft, coarse short runs: seconds per run. The
+/// numbers mean nothing; the plumbing is what is tested.
+std::vector<std::string> tiny_calibration(const fs::path& cache, const std::string& rpm) {
+  return {"grains/small count=120",
+          "grains/big count=44",
+          "channel/sections=1",
+          "integration/threads=1",
+          "initial state/settle max time=10",
+          "calibration/frequencies=" + rpm,
+          "calibration/body forces=0.1",
+          "calibration/normal stiffness=1e4",
+          "calibration/steps per collision=20",
+          "calibration/transient cycles=0.25",
+          "calibration/window cycles=1",
+          "calibration/max window cycles=2",
+          "calibration/block cycles=0.5",
+          "calibration/cache directory=" + cache.string()};
+}
+
+int calibrate(const std::vector<std::string>& overrides, const fs::path& out) {
+  CalibrateJob job;
+  JobOptions o;
+  o.overrides = overrides;
+  o.output_dir = out.string();
+  o.force = true;
+  o.quiet = true;
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int code = run_job(job, o);
+  ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  if (code != 0) std::fprintf(stderr, "%s", err.c_str());
+  return code;
+}
+
+TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_calibrate_job";
+  fs::remove_all(dir);
+  const fs::path cache = dir / "cache";
+  ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "a"), 0);
+  // One frequency, one magnitude: the unforced run and +-F on each layer.
+  io::Json s = io::read_json((dir / "a" / "summary.json").string());
+  EXPECT_EQ(s["runs"]["total"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 0);
+  // A window of 1 cycle cannot meet 5 %, so the runs were extended once, to the cap.
+  EXPECT_EQ(s["runs"]["extended"].get<int>(), 5);
+  EXPECT_NEAR(s["per_frequency"][0]["window_cycles"].get<double>(), 2.0, 1e-3);
+
+  const auto table = continuum::ClosureTable::read_csv((dir / "a" / "closures.csv").string());
+  const continuum::ClosureValues v = table.at(105, 60, {});
+  EXPECT_GT(v.mobility_big, 0);
+  EXPECT_GT(v.mobility_small, 0);
+  EXPECT_GT(v.pressure_factor, 0);
+  EXPECT_THROW(table.at(110, 60, {}), std::invalid_argument); // outside: an error, not a guess
+
+  // The same calibration again: everything from the cache, the same table byte for byte.
+  ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "b"), 0);
+  s = io::read_json((dir / "b" / "summary.json").string());
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
+  EXPECT_EQ(read_text(dir / "a" / "closures.csv"), read_text(dir / "b" / "closures.csv"));
+  // A longer list: only the new frequency's runs are made.
+  ASSERT_EQ(calibrate(tiny_calibration(cache, "100, 105"), dir / "c"), 0);
+  s = io::read_json((dir / "c" / "summary.json").string());
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["ran"].get<int>() + s["runs"]["extended"].get<int>(), 5);
+  const std::string c = read_text(dir / "c" / "closures.csv"),
+                    a = read_text(dir / "a" / "closures.csv");
+  EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";
+}
+
+TEST(CalibrationPoint, TheShortRunIsTheScenesPeriodicCellAtTheScenesFill) {
+  const ParameterValues scene{{"channel/sections", "4"},      {"channel/sidewall file", ""},
+                              {"grains/small count", "1000"}, {"grains/big count", "365"},
+                              {"shaking/frequency", "105"},   {"calibration/sections", "1"}};
+  CalibrationParameters c;
+  const auto o = point_overrides(scene, c, {90, 0.05, 0}, 10);
+  auto last = [&](const std::string& name) {
+    std::string v;
+    for (const auto& s : o)
+      if (s.rfind(name + "=", 0) == 0) v = s.substr(name.size() + 1);
+    return v;
+  };
+  EXPECT_EQ(last("channel/periodic"), "true");
+  EXPECT_EQ(last("channel/sections"), "1");
+  EXPECT_EQ(last("grains/small count"), "250"); // a quarter of the channel
+  EXPECT_EQ(last("grains/big count"), "91");    // 365 / 4 = 91.25
+  EXPECT_EQ(last("shaking/frequency"), "90");
+  EXPECT_EQ(last("shaking/big axial body force"), "0.050000000000000003");
+  EXPECT_EQ(last("initial state/source"), "layered");
+  EXPECT_EQ(last("run/cycles"), "10");
+  EXPECT_EQ(last("calibration/sections"), ""); // not a DEM parameter
+  ParameterValues walls = scene;
+  walls[1].second = "walls.txt";
+  EXPECT_THROW(point_overrides(walls, c, {90, 0, 0}, 10), ParameterError);
+}
+
+} // namespace
+} // namespace ratchet

@@ -1,0 +1,182 @@
+// SPDX-License-Identifier: MIT
+// The calibration's estimators and fits on constructed data with known answers: block-average
+// rates of a random walk (drift and remixing), weighted least squares against its closed
+// form, and the closure fit as a round trip (drifts made from known mobilities and forces, plus
+// noise of known size, give them back within their stated errors).
+#include "coupling/base/block_average.h"
+#include "coupling/base/least_squares.h"
+#include "coupling/calibration/closure_fit.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+namespace ratchet {
+namespace {
+
+/// n walkers, steps of dt with drift v and diffusion D: the mean displacement and the variance
+/// about the mean at each step, as the transport diagnostic reports them.
+struct Walk {
+  std::vector<double> t, mean, variance;
+};
+Walk random_walk(int walkers, int steps, double dt, double v, double d, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> step(0.0, std::sqrt(2 * d * dt));
+  std::vector<double> x(static_cast<std::size_t>(walkers), 0.0);
+  Walk w;
+  for (int k = 0; k <= steps; ++k) {
+    double s = 0, ss = 0;
+    for (double xi : x) s += xi;
+    const double m = s / walkers;
+    for (double xi : x) ss += (xi - m) * (xi - m);
+    w.t.push_back(k * dt);
+    w.mean.push_back(m);
+    w.variance.push_back(ss / walkers);
+    for (auto& xi : x) xi += v * dt + step(rng);
+  }
+  return w;
+}
+
+TEST(CalibrationEstimators, BlockRatesOfARandomWalkGiveDriftAndDiffusion) {
+  // Exact: the mean moves at v, the variance grows at 2 D. The block errors are estimates
+  // themselves: over many walks the z-scores (estimate - truth) / error must have a standard
+  // deviation near one (10 blocks: the error's own relative scatter is about 1/sqrt(2 x 9),
+  // so over 40 walks the sample standard deviation of z lies in [0.6, 1.5] with margin).
+  const double v = 0.3, d = 0.05;
+  double zv2 = 0, zd2 = 0;
+  const int walks = 40;
+  for (int r = 0; r < walks; ++r) {
+    const Walk w = random_walk(200, 2000, 0.01, v, d, 100 + r);
+    const Estimate drift = block_rate(w.t, w.mean, 0, 20, 10);
+    const Estimate msd = block_rate(w.t, w.variance, 0, 20, 10);
+    ASSERT_GT(drift.error, 0);
+    zv2 += std::pow((drift.value - v) / drift.error, 2);
+    zd2 += std::pow((msd.value / 2 - d) / (msd.error / 2), 2);
+  }
+  EXPECT_GT(std::sqrt(zv2 / walks), 0.6);
+  EXPECT_LT(std::sqrt(zv2 / walks), 1.5);
+  EXPECT_GT(std::sqrt(zd2 / walks), 0.6);
+  EXPECT_LT(std::sqrt(zd2 / walks), 1.5);
+}
+
+TEST(CalibrationEstimators, BlockRateOfALineIsExactAndBlockMeanSkipsUndefinedSamples) {
+  std::vector<double> x, y, z;
+  for (int k = 0; k <= 100; ++k) {
+    x.push_back(0.1 * k);
+    y.push_back(2 + 0.5 * x.back());
+    z.push_back(k % 7 == 0 ? NAN : (k % 2 ? 1.0 : 3.0));
+  }
+  const Estimate r = block_rate(x, y, 1.05, 9.05, 4); // block edges between samples
+  EXPECT_NEAR(r.value, 0.5, 1e-12);
+  EXPECT_NEAR(r.error, 0, 1e-12);
+  const Estimate m = block_mean(x, z, 0, 10, 5);
+  EXPECT_NEAR(m.value, 2.0, 0.15); // alternating 1 and 3, NaN left out
+  EXPECT_TRUE(std::isfinite(m.error));
+  EXPECT_THROW(block_rate(x, y, 0, 20, 4), std::invalid_argument);   // beyond the samples
+  EXPECT_THROW(block_rate(x, y, 0, 10, 1), std::invalid_argument);   // no error from one block
+  EXPECT_THROW(block_rate(x, y, 0, 0.15, 4), std::invalid_argument); // blocks without samples
+}
+
+TEST(CalibrationEstimators, WeightedLeastSquaresMatchesTheClosedFormOfALine) {
+  // y = a + b x, equal errors s: var(b) = s^2 / sum (x - xbar)^2, var(a) = s^2 (1/n + xbar^2 /
+  // sum (x - xbar)^2); exact data give chi^2 = 0.
+  std::vector<std::vector<double>> design;
+  std::vector<double> y, sigma;
+  const double s = 0.2;
+  double sxx = 0, xbar = 0;
+  for (int k = 0; k < 6; ++k) xbar += k / 6.0;
+  for (int k = 0; k < 6; ++k) {
+    design.push_back({1.0, double(k)});
+    y.push_back(1.5 - 0.25 * k);
+    sigma.push_back(s);
+    sxx += (k - xbar) * (k - xbar);
+  }
+  const WeightedFit f = weighted_least_squares(design, y, sigma);
+  EXPECT_NEAR(f.coefficients[0], 1.5, 1e-12);
+  EXPECT_NEAR(f.coefficients[1], -0.25, 1e-12);
+  EXPECT_NEAR(f.error(1), s / std::sqrt(sxx), 1e-12);
+  EXPECT_NEAR(f.error(0), s * std::sqrt(1.0 / 6 + xbar * xbar / sxx), 1e-12);
+  EXPECT_NEAR(f.chi2, 0, 1e-20);
+  EXPECT_EQ(f.dof, 4);
+  sigma[2] = 0;
+  EXPECT_THROW(weighted_least_squares(design, y, sigma), std::invalid_argument);
+  sigma[2] = s;
+  for (auto& row : design) row[1] = 2.0; // the slope is not determined
+  EXPECT_THROW(weighted_least_squares(design, y, sigma), std::invalid_argument);
+}
+
+/// Measurements a continuum with mobility matrix M and pushes f would give at the points:
+/// u = M (f + F), each drift with noise of standard deviation `noise` and that error.
+std::vector<PointMeasurement> synthetic(const std::vector<CalibrationPoint>& points,
+                                        const double m[2][2], const double f[2], double noise,
+                                        std::mt19937_64& rng) {
+  std::normal_distribution<double> e(0.0, noise);
+  std::vector<PointMeasurement> out;
+  for (const auto& p : points) {
+    const double fb = f[0] + p.force_big, fs = f[1] + p.force_small;
+    PointMeasurement mm;
+    mm.drift_big = {m[0][0] * fb + m[0][1] * fs + e(rng), noise, 8};
+    mm.drift_small = {m[1][0] * fb + m[1][1] * fs + e(rng), noise, 8};
+    mm.diffusion_big = {0.04 + e(rng) * 0.1, noise * 0.1, 8};
+    mm.diffusion_small = {0.02 + e(rng) * 0.1, noise * 0.1, 8};
+    mm.pressure = {0.7 + e(rng), noise, 8};
+    mm.push_big = mm.push_small = {0.01, 0.001, 8};
+    mm.from_cycle = 1, mm.to_cycle = 9;
+    out.push_back(mm);
+  }
+  return out;
+}
+
+TEST(CalibrationFit, RecoversKnownMobilitiesForcesAndCrossCouplingWithinTheirErrors) {
+  // Round trip: with the design of `ratchet calibrate` (unforced, +-0.05 and +-0.1 g on each
+  // layer), drifts from a known M and f plus Gaussian noise. Each recovered closure's z-score
+  // must be small, and over many repetitions their RMS near one: the stated errors are right.
+  // Tolerances: 4 sigma on each single fit (1 in 16,000 per check), RMS z over 200 fits within
+  // [0.8, 1.2] (its sampling scatter is about 1/sqrt(400) = 0.05).
+  const double m[2][2] = {{0.45, 0.12}, {0.08, 0.30}}, f[2] = {0.06, 0.045};
+  const auto points = design_points(105, {0.05, 0.1});
+  ASSERT_EQ(points.size(), 9u);
+  std::mt19937_64 rng(7);
+  double z2[6] = {0, 0, 0, 0, 0, 0};
+  const int fits = 200;
+  const double weight = 0.7 / 0.95; // kappa_P = 0.95
+  for (int r = 0; r < fits; ++r) {
+    const auto measured = synthetic(points, m, f, 0.003, rng);
+    const FrequencyClosures c = fit_closures(105, points, measured, weight, 0.05);
+    // The diagonal model's force reproduces the unforced drift: m_ll f_l = c_l.
+    const double truth[6] = {
+        m[0][0], m[1][1], m[0][1], m[1][0], (m[0][0] * f[0] + m[0][1] * f[1]) / m[0][0],
+        f[1]}; // stall force small = f_s
+    const Estimate* got[6] = {&c.mobility_big,    &c.mobility_small, &c.cross_big_small,
+                              &c.cross_small_big, &c.wall_force_big, &c.stall_force_small};
+    for (int k = 0; k < 6; ++k) {
+      const double z = (got[k]->value - truth[k]) / got[k]->error;
+      ASSERT_LT(std::abs(z), 4) << "closure " << k << " fit " << r;
+      z2[k] += z * z;
+    }
+    EXPECT_NEAR(c.pressure_factor.value, 0.95, 4 * c.pressure_factor.error);
+    EXPECT_NEAR(c.stall_force_big.value, f[0], 4 * c.stall_force_big.error);
+  }
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_GT(std::sqrt(z2[k] / fits), 0.8) << "closure " << k;
+    EXPECT_LT(std::sqrt(z2[k] / fits), 1.2) << "closure " << k;
+  }
+}
+
+TEST(CalibrationFit, ConvergesOnlyWhenEveryTabulatedClosureMeetsTheTarget) {
+  const double m[2][2] = {{0.45, 0}, {0, 0.30}}, f[2] = {0.06, 0.045};
+  const auto points = design_points(105, {0.05, 0.1});
+  std::mt19937_64 rng(3);
+  const auto quiet = synthetic(points, m, f, 1e-5, rng);
+  EXPECT_TRUE(fit_closures(105, points, quiet, 1.0, 0.05).converged);
+  const auto noisy = synthetic(points, m, f, 0.02, rng);
+  const FrequencyClosures c = fit_closures(105, points, noisy, 1.0, 0.05);
+  EXPECT_FALSE(c.converged);
+  EXPECT_GT(c.worst_relative_error, 0.05);
+  EXPECT_FALSE(c.worst_closure.empty());
+  EXPECT_THROW(fit_closures(105, {points[0], points[1]}, {quiet[0], quiet[1]}, 1.0, 0.05),
+               std::invalid_argument);
+}
+
+} // namespace
+} // namespace ratchet
