@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The bridge: the experiment both models share and the DEM-to-continuum mapping, runs as
 # library calls (dem_run, continuum_run), the calibration's short runs and fits
-# (calibration/), the I/O formats (io/), the jobs behind each subcommand (jobs/) and the
-# executable (app/).
+# (calibration/), the calibrated model's prediction (prediction/), the I/O formats (io/), the
+# jobs behind each subcommand (jobs/) and the executable (app/).
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/coupling/version.h @ONLY)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -24,6 +24,7 @@ add_library(ratchet_coupling
   dem_case.cc
   dem_run.cc
   experiment.cc
+  prediction/prediction.cc
 )
 ratchet_use_dealii(ratchet_coupling)
 target_link_libraries(ratchet_coupling ratchet_io ratchet_dem ratchet_continuum)
@@ -37,6 +38,7 @@ add_library(ratchet_jobs
   jobs/dem_report.cc
   jobs/job.cc
   jobs/output_folder.cc
+  jobs/predict_job.cc
 )
 ratchet_use_dealii(ratchet_jobs)
 target_link_libraries(ratchet_jobs ratchet_coupling)

@@ -4,6 +4,7 @@
 #include "coupling/jobs/calibrate_job.h"
 #include "coupling/jobs/continuum_job.h"
 #include "coupling/jobs/dem_job.h"
+#include "coupling/jobs/predict_job.h"
 #include "coupling/version.h"
 
 #include <csignal>
@@ -29,16 +30,21 @@ const char* kUsage =
     "                         runs of its periodic cell at each calibration/frequencies value\n"
     "                         (imposed body forces, cached, extended to the target error);\n"
     "                         writes closures.csv for the continuum model\n"
-    "  parameters [dem|continuum|calibrate] [CASE.prm]\n"
-    "                         print the documented parameter file of 'dem' (default),\n"
-    "                         'continuum' or 'calibrate': defaults, or the case with its --set\n"
-    "                         overrides\n"
+    "  predict [CASE.prm] --closures TABLE\n"
+    "                         the calibrated continuum model's sigma_s(N), P', kappa and the\n"
+    "                         optimal frequency, with the uncertainty from the closure errors\n"
+    "                         (calibration.csv beside TABLE); CASE.prm is a continuum case\n"
+    "  parameters [dem|continuum|calibrate|predict] [CASE.prm]\n"
+    "                         print the documented parameter file of a command ('dem' by\n"
+    "                         default): defaults, or the case with its --set overrides\n"
     "\n"
-    "Options of 'dem', 'continuum' and 'calibrate':\n"
+    "Options of the run commands:\n"
     "  --set SECTION/NAME=VALUE  override one parameter (repeatable), e.g.\n"
     "                            --set \"shaking/frequency=110\"\n"
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
     "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
+    "  --closures TABLE          predict: the closure table (same as --set closures/source=table\n"
+    "                            --set \"closures/table file=TABLE\")\n"
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
     "                            (dem only; --set may change only run/cycles, run/progress\n"
     "                            interval and integration/threads)\n"
@@ -78,14 +84,14 @@ int main(int argc, char** argv) {
   }
   try {
     if (command != "dem" && command != "continuum" && command != "calibrate" &&
-        command != "parameters")
+        command != "predict" && command != "parameters")
       return usage_error("unknown command '" + command + "'");
     ratchet::JobOptions o;
     int first = 2;
     std::string model = "dem";
     if (command == "parameters" && argc > 2 &&
         (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0 ||
-         std::strcmp(argv[2], "calibrate") == 0))
+         std::strcmp(argv[2], "calibrate") == 0 || std::strcmp(argv[2], "predict") == 0))
       model = argv[2], first = 3;
     for (int k = first; k < argc; ++k) {
       const std::string a = argv[k];
@@ -99,7 +105,10 @@ int main(int argc, char** argv) {
         o.output_dir = value("a folder");
       else if (a == "--threads")
         o.overrides.push_back("integration/threads=" + value("a number"));
-      else if (a == "--resume")
+      else if (a == "--closures") {
+        o.overrides.push_back("closures/source=table");
+        o.overrides.push_back("closures/table file=" + value("a closure table (CSV)"));
+      } else if (a == "--resume")
         o.resume = true;
       else if (a == "--force")
         o.force = true;
@@ -123,6 +132,8 @@ int main(int argc, char** argv) {
       job = std::make_unique<ratchet::DemJob>();
     else if (model == "calibrate")
       job = std::make_unique<ratchet::CalibrateJob>();
+    else if (model == "predict")
+      job = std::make_unique<ratchet::PredictJob>();
     else
       job = std::make_unique<ratchet::ContinuumJob>();
     if (command == "parameters") {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Least-squares fits, shared by the DEM and continuum diagnostics (P' over the sections), the
-// calibration (mobility and stall force from drifts under imposed forces) and the benchmarks
+// calibration (mobility and push from drifts under imposed forces) and the benchmarks
 // (cost exponents).
 
 #include <vector>

@@ -34,7 +34,8 @@ void CalibrationParameters::declare(ParameterRegistry& r) {
         "reported as not converged.");
   r.add("block cycles", block_cycles, "cycles", 0.25, 1e4,
         "Length of one block of the block averages that give the standard errors (at least "
-        "two blocks per window); blocks should be longer than the drift's correlation time.");
+        "two blocks per window); blocks should be longer than the drift's correlation time. "
+        "Changing it reuses the cached runs (it only changes their analysis).");
   r.add("target relative error", target_relative_error, "-", 1e-4, 1,
         "Runs extend until each closure's standard error is below this fraction of its "
         "value (or the cap).");

@@ -20,7 +20,7 @@ struct CalibrationParameters {
   double transient_cycles = 2;                ///< shaking before the averaging window
   double window_cycles = 8;                   ///< first averaging window of each run
   double max_window_cycles = 16;              ///< cap on the window when extending
-  double block_cycles = 2;                    ///< length of one block of the block average
+  double block_cycles = 1;                    ///< length of one block of the block average
   double target_relative_error = 0.05;        ///< extend until each closure is this good
   std::string cache_directory = "ratchet-calibration-cache";
   std::string output_directory = "ratchet-calibration";

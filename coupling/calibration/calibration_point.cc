@@ -90,7 +90,8 @@ std::vector<std::string> point_overrides(const ParameterValues& scene,
   set("diagnostics/average from cycle", number(c.transient_cycles));
   set("diagnostics/average to cycle", "-1");
   set("run/cycles", number(cycles));
-  set("run/checkpoint interval", number(c.block_cycles));
+  // Checkpoints every 2 cycles: an extension or a killed run loses at most that much.
+  set("run/checkpoint interval", "2");
   set("run/snapshot interval", number(1e6));
   set("output/snapshots", "false");
   return o;

@@ -30,20 +30,23 @@ double propagated_error(const std::function<double(const std::vector<double>&)>&
   return std::sqrt(std::max(0.0, var));
 }
 
-/// Error-weighted mean of estimates (inverse-variance weights); NaN estimates are skipped.
-Estimate weighted_mean(const std::vector<Estimate>& v) {
-  double sw = 0, swx = 0;
-  int n = 0;
-  for (const auto& e : v) {
-    if (!std::isfinite(e.value) || !(e.error > 0)) continue;
-    const double w = 1 / (e.error * e.error);
-    sw += w, swx += w * e.value, ++n;
+/// Mean over the runs of a quantity the imposed forces may change a little (remixing,
+/// pressure): the plain mean, so that runs with a small block error (which grows with the
+/// value) do not bias it, and as error the larger of the runs' scatter over sqrt(n) and the
+/// propagated block errors. NaN estimates are skipped.
+Estimate run_mean(const std::vector<Estimate>& v) {
+  std::vector<double> values;
+  double sum_var = 0;
+  for (const auto& e : v)
+    if (std::isfinite(e.value)) {
+      values.push_back(e.value);
+      sum_var += std::isfinite(e.error) ? e.error * e.error : 0.0;
+    }
+  Estimate m = mean_of(values);
+  if (!values.empty()) {
+    const double propagated = std::sqrt(sum_var) / values.size();
+    m.error = std::isfinite(m.error) ? std::max(m.error, propagated) : propagated;
   }
-  Estimate m;
-  m.blocks = n;
-  if (n == 0) return m;
-  m.value = swx / sw;
-  m.error = 1 / std::sqrt(sw);
   return m;
 }
 
@@ -98,7 +101,15 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   c.rpm = rpm;
   c.runs = static_cast<int>(points.size());
   c.window_cycles = measured.front().to_cycle - measured.front().from_cycle;
-  const DriftFit b = fit_drift(points, measured, true), s = fit_drift(points, measured, false);
+  DriftFit b, s;
+  try {
+    b = fit_drift(points, measured, true);
+    s = fit_drift(points, measured, false);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("calibration at " + std::to_string(rpm) + " rpm: " + e.what());
+  }
+  c.free_drift_big = b.intercept;
+  c.free_drift_small = s.intercept;
   c.mobility_big = b.own;
   c.mobility_small = s.own;
   c.cross_big_small = b.cross;
@@ -120,10 +131,10 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   c.wall_force_big = estimate([](const std::vector<double>& t) { return t[0] / t[1]; });
   c.wall_force_small = estimate([](const std::vector<double>& t) { return t[3] / t[5]; });
   // M f = c with M = [[m_bb, m_bs], [m_sb, m_ss]] (Cramer's rule).
-  c.stall_force_big = estimate([](const std::vector<double>& t) {
+  c.matrix_push_big = estimate([](const std::vector<double>& t) {
     return (t[0] * t[5] - t[2] * t[3]) / (t[1] * t[5] - t[2] * t[4]);
   });
-  c.stall_force_small = estimate([](const std::vector<double>& t) {
+  c.matrix_push_small = estimate([](const std::vector<double>& t) {
     return (t[1] * t[3] - t[4] * t[0]) / (t[1] * t[5] - t[2] * t[4]);
   });
 
@@ -133,9 +144,9 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
     ds.push_back(m.diffusion_small);
     p.push_back(m.pressure);
   }
-  c.diffusion_big = weighted_mean(db);
-  c.diffusion_small = weighted_mean(ds);
-  c.pressure = weighted_mean(p);
+  c.diffusion_big = run_mean(db);
+  c.diffusion_small = run_mean(ds);
+  c.pressure = run_mean(p);
   c.pressure_factor = Estimate{c.pressure.value / big_weight_per_area,
                                c.pressure.error / big_weight_per_area, c.pressure.blocks};
   for (std::size_t k = 0; k < points.size(); ++k)

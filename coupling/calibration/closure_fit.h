@@ -6,7 +6,8 @@
 //   u_b = c_b + m_bb F_b + m_bs F_s,   u_s = c_s + m_sb F_b + m_ss F_s,
 // which gives the mobilities m_l = m_ll, the cross-coupling m_bs, m_sb, the wall force
 // f_l = c_l / m_ll (the push that reproduces the free drift with the diagonal mobility the
-// continuum uses), the stall forces M^-1 c and a linearity measure (reduced chi^2). Remixing
+// continuum uses), the push with the full mobility matrix M^-1 c (the imposed forces -M^-1 c
+// stop both layers) and a linearity measure (reduced chi^2). Remixing
 // D_l and the interfacial pressure are means over the runs; kappa_P = P / (rho_b g h_b).
 
 #include "coupling/base/block_average.h"
@@ -23,10 +24,14 @@ struct FrequencyClosures {
   Estimate mobility_big, mobility_small;     ///< m_ll [sqrt(d_s/g)]
   /// m_bs: drift of the big layer per force on the small one; m_sb the other way round.
   Estimate cross_big_small, cross_small_big;
-  Estimate stall_force_big, stall_force_small; ///< the forces that stop both layers, M^-1 c [g]
-  Estimate diffusion_big, diffusion_small;     ///< [d_s sqrt(g d_s)]
-  Estimate pressure;                           ///< interfacial pressure [rho_s g d_s]
-  Estimate pressure_factor;                    ///< kappa_P = P / (rho_b g h_b) [-]
+  /// The push with the full mobility matrix, M^-1 c (-M^-1 c stops both layers) [g].
+  Estimate matrix_push_big, matrix_push_small;
+  /// c_l: the free drift (no imposed force), nearly uncorrelated with m_ll for a design
+  /// symmetric in the forces: the pair a resampling draws [sqrt(g d_s)].
+  Estimate free_drift_big, free_drift_small;
+  Estimate diffusion_big, diffusion_small; ///< [d_s sqrt(g d_s)]
+  Estimate pressure;                       ///< interfacial pressure [rho_s g d_s]
+  Estimate pressure_factor;                ///< kappa_P = P / (rho_b g h_b) [-]
   Estimate push_big, push_small; ///< wall push per unit mass measured in the unforced run [g]
   double linearity_big = 0, linearity_small = 0; ///< reduced chi^2 of the drift fits
   int runs = 0;

@@ -21,8 +21,9 @@ CachedRun inspect_cached_run(const std::filesystem::path& dir, double cycles) {
   std::ifstream in(dir / "summary.json");
   if (in) {
     const auto j = nlohmann::json::parse(in, nullptr, false);
-    if (!j.is_discarded() && j.is_object() && j.value("status", "") == "completed" &&
-        j.contains("cycles") && j["cycles"].is_number()) {
+    if (!j.is_discarded() && j.is_object() && j.contains("status") && j["status"].is_string() &&
+        j["status"].get<std::string>() == "completed" && j.contains("cycles") &&
+        j["cycles"].is_number()) {
       r.cycles = j["cycles"].get<double>();
       // A run stops at the step nearest to its last cycle: a step short counts as there.
       if (r.cycles >= cycles - 1e-3) {

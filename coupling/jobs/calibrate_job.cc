@@ -94,7 +94,8 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
                          ": the periodic cell would hold no small or no big grains (scaled from "
                          "grains/small count and grains/big count; allowed: a cell with both)");
   big_weight_per_area_ = cell_big * grains.mass(dem::big) / cell_area;
-  // Every run's case is checked now, so that a bad combination fails before the first run.
+  // The short runs' case checked now at the end frequencies and the largest force (the rest
+  // differ only in N and F), so that a bad combination fails before the first run.
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
     const CalibrationPoint p{rpm, calibration_.body_forces.back(), 0};
     std::string key;
@@ -138,27 +139,39 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
       throw std::runtime_error("the calibration run at " + p.label() + " is missing from " +
                                dir.string() + " after the rank that ran it finished");
     fs::create_directories(dir);
-    if (cached.state == CachedRun::State::resumable) {
-      char text[40];
-      std::snprintf(text, sizeof text, "run/cycles=%.17g", cycles);
-      o.overrides = {text};
-      o.resume = true;
-    } else {
-      o.force = true;
-    }
-    o.quiet = true; // its progress lines would only fill the log
-    int rc = 0;
-    {
+    const JobOptions fresh = [&] {
+      JobOptions f = o;
+      f.force = true;
+      f.quiet = true; // its progress lines would only fill the log
+      return f;
+    }();
+    auto run = [&](const JobOptions& options) {
       OutputToFile log(dir / "log.txt");
       DemJob job;
-      rc = run_job(job, o);
+      return run_job(job, options);
+    };
+    bool extended = false;
+    int rc = 0;
+    if (cached.state == CachedRun::State::resumable) {
+      JobOptions resume = fresh;
+      char text[40];
+      std::snprintf(text, sizeof text, "run/cycles=%.17g", cycles);
+      resume.overrides = {text};
+      resume.force = false;
+      resume.resume = true;
+      rc = run(resume);
+      extended = rc == 0;
     }
+    // No checkpoint, or one this run cannot continue from (an older format, a killed longer
+    // run): run it afresh.
+    if (!extended) rc = run(fresh);
     if (rc != 0)
       throw std::runtime_error("the calibration run at " + p.label() + " failed (exit code " +
                                std::to_string(rc) + "): see " + (dir / "log.txt").string() +
                                " and " + (dir / "summary.json").string());
-    r.source = cached.state == CachedRun::State::resumable ? "extended" : "ran";
-    r.cycles_run = cycles - cached.cycles;
+    r.source = extended ? "extended" : "ran";
+    // An extension runs from the previous end (a killed run's checkpoint: less, not counted).
+    r.cycles_run = extended ? cycles - cached.cycles : cycles;
   } else {
     r.source = "cached";
   }
@@ -189,11 +202,18 @@ Status CalibrateJob::run(OutputFolder& out, const JobOptions& opt) {
   report.calibration = calibration_;
   for (const auto& f : plan_) {
     report.closures.push_back(f.closures);
-    for (const auto& r : f.runs) report.runs.push_back(r);
+    for (CalibrationRun r : f.runs) {
+      const RunTotals& t = totals_[r.key]; // all rounds, not only the last one
+      r.seconds = t.seconds, r.cycles_run = t.cycles_run;
+      r.source = t.ran ? "ran" : t.extended ? "extended" : "cached";
+      report.runs.push_back(std::move(r));
+    }
   }
   report.ranks = ranks::size();
   report.wall_seconds = wall_now() - start;
-  write_calibration_report(out, report);
+  std::vector<std::string> table_warnings;
+  write_calibration_report(out, report, table_warnings);
+  for (const auto& w : table_warnings) std::fprintf(stderr, "ratchet: warning: %s\n", w.c_str());
   std::size_t warned = 0;
   const std::vector<std::string>* first = nullptr;
   for (const auto& r : report.runs)
@@ -225,6 +245,7 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
   const int rank = ranks::rank(), size = ranks::size();
   const bool talk = !opt.quiet && rank == 0;
   plan_.clear();
+  totals_.clear();
   for (double rpm : calibration_.frequencies)
     plan_.push_back({rpm,
                      calibration_.window_cycles,
@@ -282,6 +303,12 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
       runs[k] = run_point(f.points[items[k].point], calibration_.transient_cycles + f.window, true);
       runs[k].source = shared[3 * k] == 1 ? "ran" : shared[3 * k] == 2 ? "extended" : "cached";
       runs[k].seconds = shared[3 * k + 1], runs[k].cycles_run = shared[3 * k + 2];
+    }
+    for (const auto& r : runs) {
+      RunTotals& t = totals_[r.key];
+      t.seconds += r.seconds, t.cycles_run += r.cycles_run;
+      t.ran = t.ran || r.source == "ran";
+      t.extended = t.extended || r.source == "extended";
     }
     for (auto& f : plan_)
       if (!f.done) f.runs.clear();

@@ -12,6 +12,7 @@
 #include "coupling/jobs/job.h"
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,12 @@ private:
     bool done = false;
   };
   std::vector<Frequency> plan_;
+  /// What each run (by cache key) cost in this invocation, over all rounds.
+  struct RunTotals {
+    double seconds = 0, cycles_run = 0;
+    bool ran = false, extended = false;
+  };
+  std::map<std::string, RunTotals> totals_;
 
   DemCase scene_;
   CalibrationParameters calibration_;

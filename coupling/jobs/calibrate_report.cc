@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 namespace ratchet {
 
@@ -44,8 +45,10 @@ std::vector<Column> closure_columns() {
   estimate("pressure_factor", &FrequencyClosures::pressure_factor);
   estimate("cross_big_small", &FrequencyClosures::cross_big_small);
   estimate("cross_small_big", &FrequencyClosures::cross_small_big);
-  estimate("stall_force_big", &FrequencyClosures::stall_force_big);
-  estimate("stall_force_small", &FrequencyClosures::stall_force_small);
+  estimate("matrix_push_big", &FrequencyClosures::matrix_push_big);
+  estimate("matrix_push_small", &FrequencyClosures::matrix_push_small);
+  estimate("free_drift_big", &FrequencyClosures::free_drift_big);
+  estimate("free_drift_small", &FrequencyClosures::free_drift_small);
   estimate("push_big", &FrequencyClosures::push_big);
   estimate("push_small", &FrequencyClosures::push_small);
   estimate("pressure", &FrequencyClosures::pressure);
@@ -59,9 +62,12 @@ std::vector<Column> closure_columns() {
   return c;
 }
 
-/// The table the continuum reads: a closure that cannot be negative (mobility, remixing)
-/// and came out negative within its noise is written as 0.
-std::string closures_csv(const CalibrationReport& r) {
+/// The table the continuum reads. Mobility and remixing cannot be negative: a negative value
+/// (a layer that does not move, m ~ 0 within the noise) is written as 0, with a warning when it
+/// is negative by more than two standard errors. kappa_P is at most 1: averaged over a period,
+/// the vertical momentum balance of the top layer makes the interfacial pressure its weight
+/// less what the side walls carry. A closure the fit could not determine is an error.
+std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& warnings) {
   std::ostringstream s;
   s << "# Closures from 'ratchet calibrate' (Ratchet " << kVersion << ") of "
     << (r.case_file.empty() ? "the default case" : r.case_file)
@@ -69,15 +75,27 @@ std::string closures_csv(const CalibrationReport& r) {
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
        "diffusion_small,pressure_factor\n";
   for (const auto& f : r.closures) {
-    const double values[] = {f.wall_force_big.value,
-                             f.wall_force_small.value,
-                             std::max(0.0, f.mobility_big.value),
-                             std::max(0.0, f.mobility_small.value),
-                             std::max(0.0, f.diffusion_big.value),
-                             std::max(0.0, f.diffusion_small.value),
-                             std::max(0.0, f.pressure_factor.value)};
+    const std::pair<const char*, const Estimate*> closures[] = {
+        {"wall_force_big", &f.wall_force_big},  {"wall_force_small", &f.wall_force_small},
+        {"mobility_big", &f.mobility_big},      {"mobility_small", &f.mobility_small},
+        {"diffusion_big", &f.diffusion_big},    {"diffusion_small", &f.diffusion_small},
+        {"pressure_factor", &f.pressure_factor}};
     s << csv_number(f.rpm);
-    for (double v : values) s << "," << csv_number(v);
+    for (const auto& [name, e] : closures) {
+      if (!std::isfinite(e->value))
+        throw std::runtime_error("calibration at " + csv_number(f.rpm) + " rpm: " + name +
+                                 " is undefined (see runs.csv)");
+      double v = e->value;
+      const std::string n = name;
+      if (n.rfind("wall_force", 0) != 0 && v < 0) {
+        if (v + 2 * e->error < 0)
+          warnings.push_back(n + " = " + csv_number(v) + " +- " + csv_number(e->error) + " at " +
+                             csv_number(f.rpm) + " rpm is negative beyond its noise; written as 0");
+        v = 0;
+      }
+      if (n == "pressure_factor") v = std::min(v, 1.0);
+      s << "," << csv_number(v);
+    }
     s << "\n";
   }
   return s.str();
@@ -139,8 +157,9 @@ double fluidised_from_rpm(const std::vector<FrequencyClosures>& closures, bool b
   return from;
 }
 
-void write_calibration_report(OutputFolder& out, const CalibrationReport& r) {
-  out.write("closures.csv", closures_csv(r));
+void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
+                              std::vector<std::string>& warnings) {
+  out.write("closures.csv", closures_csv(r, warnings));
   out.write("calibration.csv", calibration_csv(r));
   out.write("runs.csv", runs_csv(r));
 
@@ -193,10 +212,11 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r) {
                {"ran", sources["ran"]},
                {"extended", sources["extended"]},
                {"cached", sources["cached"]}};
-  io::Json warnings = io::Json::array();
+  io::Json run_warnings = io::Json::array();
   for (const auto& run : r.runs)
-    for (const auto& w : run.warnings) warnings.push_back(run.point.label() + ": " + w);
-  j["warnings"] = warnings;
+    for (const auto& w : run.warnings) run_warnings.push_back(run.point.label() + ": " + w);
+  for (const auto& w : warnings) run_warnings.push_back(w);
+  j["warnings"] = run_warnings;
   j["ranks"] = r.ranks;
   j["wall_seconds"] = {{"total", r.wall_seconds}, {"runs", run_seconds}};
   j["files"] = {"closures.csv", "calibration.csv", "runs.csv", "calibration.h5"};

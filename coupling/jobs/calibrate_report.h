@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // What `ratchet calibrate` writes: closures.csv (the table the continuum model reads),
-// calibration.csv (every closure with its standard error, the cross-coupling, stall forces,
-// measured push and linearity), runs.csv (each short run's estimates), calibration.h5 (the
-// table with its provenance) and summary.json.
+// calibration.csv (every closure with its standard error, the cross-coupling, full-matrix
+// push, free drift, measured push and linearity), runs.csv (each short run's estimates),
+// calibration.h5 (the table with its provenance) and summary.json.
 
 #include "coupling/calibration/calibration_parameters.h"
 #include "coupling/calibration/calibration_point.h"
@@ -30,6 +30,9 @@ struct CalibrationReport {
 /// standard errors at every higher frequency; NaN if at none.
 double fluidised_from_rpm(const std::vector<FrequencyClosures>& closures, bool big);
 
-void write_calibration_report(OutputFolder& out, const CalibrationReport& report);
+/// Appends to `warnings` what the user should know about the table (a closure negative beyond
+/// its noise, written as 0). Throws std::runtime_error for a closure the fit left undefined.
+void write_calibration_report(OutputFolder& out, const CalibrationReport& report,
+                              std::vector<std::string>& warnings);
 
 } // namespace ratchet

@@ -130,6 +130,7 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
     run_->system().rebuild();
     dem::RunState state = run_->shaking().state();
     --state.snapshots_written;
+    state.wall_seconds = run_->shaking().run_wall_seconds();
     dem::write_checkpoint(out.file("checkpoint.bin").string(), system, state, definition());
   }
   reporter_->write_results(result, status);

@@ -179,6 +179,9 @@ int run_job(Job& job, const JobOptions& opt) {
     if (opt.output_rank)
       std::fprintf(stderr, "ratchet: parameter error: %s\n", printable_line(e.what()).c_str());
     code = exit_code(Status::parameter_error);
+  } catch (const std::exception& e) { // the file system refused to answer (permissions)
+    std::fprintf(stderr, "ratchet: error: %s\n", printable_line(e.what()).c_str());
+    code = exit_code(Status::failed);
   }
 
   // From here on the input is valid: open the folder and record the parameters (a resume

@@ -68,8 +68,9 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   io::Json s = io::read_json((dir / "a" / "summary.json").string());
   EXPECT_EQ(s["runs"]["total"].get<int>(), 5);
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 0);
-  // A window of 1 cycle cannot meet 5 %, so the runs were extended once, to the cap.
-  EXPECT_EQ(s["runs"]["extended"].get<int>(), 5);
+  // A window of 1 cycle cannot meet 5 %, so the runs were extended once, to the cap: made
+  // in this invocation, so "ran".
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 5);
   EXPECT_NEAR(s["per_frequency"][0]["window_cycles"].get<double>(), 2.0, 1e-3);
 
   const auto table = continuum::ClosureTable::read_csv((dir / "a" / "closures.csv").string());
@@ -88,7 +89,7 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   ASSERT_EQ(calibrate(tiny_calibration(cache, "100, 105"), dir / "c"), 0);
   s = io::read_json((dir / "c" / "summary.json").string());
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
-  EXPECT_EQ(s["runs"]["ran"].get<int>() + s["runs"]["extended"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 5);
   const std::string c = read_text(dir / "c" / "closures.csv"),
                     a = read_text(dir / "a" / "closures.csv");
   EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";

@@ -146,16 +146,16 @@ TEST(CalibrationFit, RecoversKnownMobilitiesForcesAndCrossCouplingWithinTheirErr
     // The diagonal model's force reproduces the unforced drift: m_ll f_l = c_l.
     const double truth[6] = {
         m[0][0], m[1][1], m[0][1], m[1][0], (m[0][0] * f[0] + m[0][1] * f[1]) / m[0][0],
-        f[1]}; // stall force small = f_s
+        f[1]}; // the full-matrix push of the small layer is f_s
     const Estimate* got[6] = {&c.mobility_big,    &c.mobility_small, &c.cross_big_small,
-                              &c.cross_small_big, &c.wall_force_big, &c.stall_force_small};
+                              &c.cross_small_big, &c.wall_force_big, &c.matrix_push_small};
     for (int k = 0; k < 6; ++k) {
       const double z = (got[k]->value - truth[k]) / got[k]->error;
       ASSERT_LT(std::abs(z), 4) << "closure " << k << " fit " << r;
       z2[k] += z * z;
     }
     EXPECT_NEAR(c.pressure_factor.value, 0.95, 4 * c.pressure_factor.error);
-    EXPECT_NEAR(c.stall_force_big.value, f[0], 4 * c.stall_force_big.error);
+    EXPECT_NEAR(c.matrix_push_big.value, f[0], 4 * c.matrix_push_big.error);
   }
   for (int k = 0; k < 6; ++k) {
     EXPECT_GT(std::sqrt(z2[k] / fits), 0.8) << "closure " << k;

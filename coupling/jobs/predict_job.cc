@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: MIT
+#include "coupling/jobs/predict_job.h"
+
+#include "coupling/base/parameter_error.h"
+#include "coupling/base/wall_clock.h"
+#include "coupling/io/json.h"
+#include "coupling/io/parameter_file.h"
+#include "coupling/jobs/calibrate_job.h"
+#include "coupling/version.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace ratchet {
+
+namespace fs = std::filesystem;
+
+void PredictJob::declare(ParameterRegistry& r) {
+  case_.declare(r);
+  prediction_.declare(r);
+}
+
+void PredictJob::check_scene(const std::string& path) const {
+  io::ParameterFile calibration;
+  CalibrateJob scene;
+  scene.declare(calibration);
+  try {
+    calibration.parse_file(path);
+  } catch (const std::exception& e) {
+    throw ParameterError("the calibration's parameters " + path + " cannot be read: " + e.what());
+  }
+  std::map<std::string, std::string> mine;
+  std::istringstream in(definition());
+  for (std::string line; std::getline(in, line);)
+    if (const auto eq = line.find(" = "); eq != std::string::npos)
+      mine[line.substr(0, eq)] = line.substr(eq + 3);
+  std::string differences;
+  int shown = 0;
+  for (const auto& [name, value] : calibration.values()) {
+    const bool scene_parameter = name.rfind("channel/", 0) == 0 || name.rfind("grains/", 0) == 0 ||
+                                 name == "shaking/amplitude" ||
+                                 name == "shaking/small grain diameter";
+    const auto it = mine.find(name);
+    if (scene_parameter && it != mine.end() && it->second != value && shown++ < 3)
+      differences += (differences.empty() ? "" : "; ") + name + " is " + it->second + " here, " +
+                     value + " in the calibration";
+  }
+  if (!differences.empty())
+    throw ParameterError("closures/table file = " + table_path_ +
+                         " was calibrated for another scene (" + path + "): " + differences +
+                         " (calibrate this scene with 'ratchet calibrate')");
+}
+
+std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) {
+  if (case_.closures.source != "table")
+    throw ParameterError("closures/source = " + case_.closures.source +
+                         ": 'ratchet predict' needs a calibrated closure table (--closures "
+                         "TABLE, or closures/source = table with closures/table file)");
+  case_.prepare(case_dir); // reads the table; a sweep frequency outside it is an error
+  fs::path table = case_.closures.table_file;
+  if (table.is_relative() && !case_dir.empty()) table = fs::path(case_dir) / table;
+  table_path_ = table.string();
+  try {
+    table_ = read_closure_rows(table_path_);
+    frequencies_ = case_.sweep.frequencies.empty() ? table_.rpm : case_.sweep.frequencies;
+    errors_path_ = prediction_.errors_file;
+    if (!errors_path_.empty() && fs::path(errors_path_).is_relative() && !case_dir.empty())
+      errors_path_ = (fs::path(case_dir) / errors_path_).string();
+    if (errors_path_.empty() && fs::is_regular_file(table.parent_path() / "calibration.csv"))
+      errors_path_ = (table.parent_path() / "calibration.csv").string();
+    if (!errors_path_.empty()) errors_ = read_closure_errors(errors_path_, table_);
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
+  if (prediction_.resamples > 0 && errors_path_.empty())
+    throw ParameterError("prediction/resamples = " + std::to_string(prediction_.resamples) +
+                         " but there are no closure errors (no calibration.csv beside " +
+                         table_path_ + " and prediction/errors file is empty; allowed: 0)");
+  if (fs::is_regular_file(table.parent_path() / "parameters.prm"))
+    check_scene((table.parent_path() / "parameters.prm").string());
+  char text[200];
+  std::snprintf(text, sizeof text, "%zu frequencies %g-%g rpm, %d resamples, table %s",
+                frequencies_.size(), frequencies_.front(), frequencies_.back(),
+                prediction_.resamples, table_path_.c_str());
+  return text;
+}
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double at = q * (v.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(at);
+  return k + 1 < v.size() ? v[k] + (at - k) * (v[k + 1] - v[k]) : v.back();
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char text[40];
+  std::snprintf(text, sizeof text, "%.8g", v);
+  return text;
+}
+
+io::Json estimate(double nominal, const std::vector<double>& samples) {
+  io::Json j;
+  j["nominal"] = nominal;
+  if (samples.size() >= 2) {
+    double m = 0, ss = 0;
+    for (double x : samples) m += x / samples.size();
+    for (double x : samples) ss += (x - m) * (x - m);
+    j["resampled_mean"] = m;
+    j["resampled_sd"] = std::sqrt(ss / (samples.size() - 1));
+    j["resampled_p16"] = percentile(samples, 0.16);
+    j["resampled_p84"] = percentile(samples, 0.84);
+  }
+  return j;
+}
+
+} // namespace
+
+Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
+  const double start = wall_now();
+  std::printf("Ratchet %s predict: %zu frequencies, observation at %g cycles, %d resamples\n",
+              kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
+  const PredictedCurve nominal = predict_curve(
+      case_, frequencies_, prediction_.observation_cycles, [&](const PredictedPoint& p) {
+        if (!opt.quiet)
+          std::printf("  N = %6.1f rpm: sigma_s = %.4f steady%s, %.4f at %g "
+                      "cycles, P' = %.4g, kappa = %.4g\n",
+                      p.rpm, p.sigma_steady, p.steady ? "" : " (NOT steady)", p.sigma_observed,
+                      prediction_.observation_cycles, p.pressure_gradient, p.kappa);
+      });
+  const double nominal_seconds = wall_now() - start;
+
+  std::vector<PredictedCurve> resampled;
+  std::vector<std::string> failures;
+  for (int k = 0; k < prediction_.resamples; ++k) {
+    const ClosureRows rows =
+        resample(table_, errors_, case_.experiment.grains.density_ratio,
+                 static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
+    char name[48];
+    std::snprintf(name, sizeof name, "resamples/closures_%04d.csv", k);
+    out.write(name, closure_rows_csv(rows));
+    ContinuumCase c = case_;
+    c.closures.table_file = fs::absolute(out.file(name)).string();
+    try {
+      c.closures.load("");
+      resampled.push_back(predict_curve(c, frequencies_, prediction_.observation_cycles));
+    } catch (const std::exception& e) {
+      failures.push_back(std::string(name) + ": " + e.what());
+    }
+    if (!opt.quiet && (k + 1) % 4 == 0)
+      std::printf("  resample %d/%d  elapsed %s  ETA %s\n", k + 1, prediction_.resamples,
+                  clock_text(wall_now() - start).c_str(),
+                  clock_text((wall_now() - start - nominal_seconds) / (k + 1) *
+                             (prediction_.resamples - k - 1))
+                      .c_str());
+  }
+
+  // prediction.csv: the nominal curve with the resamples' 16-84 % band.
+  std::ostringstream csv;
+  csv << "frequency,sigma_steady,sigma_steady_p16,sigma_steady_p84,sigma_observed,"
+         "sigma_observed_p16,sigma_observed_p84";
+  for (double psi : case_.output.shift_percentages) csv << ",ybar_s_" << number(psi);
+  csv << ",pressure_gradient,kappa,steady\n";
+  for (std::size_t i = 0; i < nominal.points.size(); ++i) {
+    const PredictedPoint& p = nominal.points[i];
+    std::vector<double> st, ob;
+    for (const auto& r : resampled) {
+      st.push_back(r.points[i].sigma_steady);
+      ob.push_back(r.points[i].sigma_observed);
+    }
+    csv << number(p.rpm) << "," << number(p.sigma_steady) << "," << number(percentile(st, 0.16))
+        << "," << number(percentile(st, 0.84)) << "," << number(p.sigma_observed) << ","
+        << number(percentile(ob, 0.16)) << "," << number(percentile(ob, 0.84));
+    for (double y : p.shift_steady) csv << "," << number(y);
+    csv << "," << number(p.pressure_gradient) << "," << number(p.kappa) << "," << (p.steady ? 1 : 0)
+        << "\n";
+  }
+  out.write("prediction.csv", csv.str());
+
+  std::vector<double> best_steady, best_observed;
+  for (const auto& r : resampled)
+    best_steady.push_back(r.best_steady), best_observed.push_back(r.best_observed);
+  io::Json j;
+  j["status"] = status_name(Status::completed);
+  j["ratchet_version"] = kVersion;
+  j["closure_table"] = table_path_;
+  j["closure_errors"] = errors_path_;
+  j["frequencies"] = frequencies_;
+  j["observation_cycles"] = prediction_.observation_cycles;
+  j["optimal_frequency_steady"] = estimate(nominal.best_steady, best_steady);
+  j["optimal_frequency_observed"] = estimate(nominal.best_observed, best_observed);
+  j["resamples"] = {
+      {"asked", prediction_.resamples}, {"completed", resampled.size()}, {"failed", failures}};
+  j["wall_seconds"] = {{"total", wall_now() - start}, {"nominal", nominal_seconds}};
+  j["files"] = {"prediction.csv", "resamples/"};
+  out.write("summary.json", j.dump(2) + "\n");
+
+  auto spread = [](const std::vector<double>& v) {
+    if (v.size() < 2) return std::string();
+    double m = 0, ss = 0;
+    for (double x : v) m += x / v.size();
+    for (double x : v) ss += (x - m) * (x - m);
+    char text[64];
+    std::snprintf(text, sizeof text, " +- %.1f", std::sqrt(ss / (v.size() - 1)));
+    return std::string(text);
+  };
+  std::printf("optimal frequency: N_opt = %.1f rpm%s at steady state, %.1f rpm%s at %g cycles "
+              "(spread over %zu resampled tables)\n",
+              nominal.best_steady, spread(best_steady).c_str(), nominal.best_observed,
+              spread(best_observed).c_str(), prediction_.observation_cycles, resampled.size());
+  for (const auto& f : failures) std::fprintf(stderr, "ratchet: warning: %s\n", f.c_str());
+  std::printf("done in %.2f s; output in %s (plot: cases/plot_prediction.py %s)\n",
+              wall_now() - start, out.path().c_str(), out.path().c_str());
+  return Status::completed;
+}
+
+} // namespace ratchet

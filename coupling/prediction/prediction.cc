@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: MIT
+#include "coupling/prediction/prediction.h"
+
+#include "coupling/base/input_file.h"
+#include "coupling/continuum_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace ratchet {
+
+void PredictionParameters::declare(ParameterRegistry& r) {
+  RegistrySection s(r, "prediction");
+  r.add("observation cycles", observation_cycles, "cycles", 0, 1e7,
+        "Shaking cycles after the start at which sigma_s is also reported (the DEM and the "
+        "paper report a finite time; the steady state may be far later).");
+  r.add("resamples", resamples, "-", 0, 10000,
+        "Closure tables drawn within their standard errors for the uncertainty of sigma_s(N) "
+        "and N_opt; 0 gives the nominal prediction only.");
+  r.add("seed", seed, "-", 0, 2147483647, "Seed of the resampling.");
+  r.add_text("errors file", errors_file,
+             "calibration.csv of 'ratchet calibrate' with the closures' standard errors; empty: "
+             "calibration.csv beside closures/table file (none there: no resampling).");
+}
+
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  return out;
+}
+
+/// Header and numeric rows of a CSV file ('#' comments).
+ClosureRows read_numeric_csv(const std::string& what, const std::string& path) {
+  std::ifstream in = open_input_file(what, path);
+  ClosureRows t;
+  std::string line;
+  int number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto cells = split(line);
+    if (!header) {
+      if (cells.empty() || cells[0] != "frequency")
+        throw std::invalid_argument(what + ", line " + std::to_string(number) +
+                                    ": the first column must be 'frequency'");
+      t.columns.assign(cells.begin() + 1, cells.end());
+      header = true;
+      continue;
+    }
+    if (cells.size() != t.columns.size() + 1)
+      throw std::invalid_argument(what + ", line " + std::to_string(number) + ": " +
+                                  std::to_string(cells.size()) + " values, expected " +
+                                  std::to_string(t.columns.size() + 1));
+    std::vector<double> row;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || *end != '\0')
+        throw std::invalid_argument(what + ", line " + std::to_string(number) + ": '" + cells[c] +
+                                    "' is not a number");
+      row.push_back(v);
+    }
+    t.rpm.push_back(row[0]);
+    t.values.emplace_back(row.begin() + 1, row.end());
+  }
+  if (t.rpm.empty()) throw std::invalid_argument(what + ": no rows");
+  return t;
+}
+
+} // namespace
+
+ClosureRows read_closure_rows(const std::string& path) {
+  ClosureRows t = read_numeric_csv("closures/table file = " + path, path);
+  if (std::find(t.columns.begin(), t.columns.end(), "taper_angle") != t.columns.end())
+    throw std::invalid_argument("closures/table file = " + path +
+                                ": a table with taper angles cannot be resampled yet");
+  return t;
+}
+
+ClosureRows read_closure_errors(const std::string& path, const ClosureRows& table) {
+  const std::string what = "prediction/errors file = " + path;
+  const ClosureRows all = read_numeric_csv(what, path);
+  if (all.rpm != table.rpm)
+    throw std::invalid_argument(what + ": its frequencies differ from the closure table's");
+  ClosureRows e;
+  e.columns = table.columns;
+  e.rpm = table.rpm;
+  e.values.assign(table.rpm.size(), std::vector<double>(table.columns.size(), 0.0));
+  for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    const auto it = std::find(all.columns.begin(), all.columns.end(), table.columns[c] + "_error");
+    if (it == all.columns.end())
+      throw std::invalid_argument(what + " has no column " + table.columns[c] + "_error");
+    const auto k = static_cast<std::size_t>(it - all.columns.begin());
+    for (std::size_t r = 0; r < table.rpm.size(); ++r) {
+      const double v = all.values[r][k];
+      if (!(v >= 0) || !std::isfinite(v))
+        throw std::invalid_argument(what + ": " + table.columns[c] + "_error at " +
+                                    std::to_string(table.rpm[r]) +
+                                    " rpm is not a finite "
+                                    "number >= 0");
+      e.values[r][c] = v;
+    }
+  }
+  // The free drifts' errors, when the calibration has them: resample then draws (c_l, m_ll),
+  // nearly independent, instead of the anti-correlated (f_l, m_ll).
+  for (const char* layer : {"big", "small"}) {
+    const std::string name = std::string("free_drift_") + layer;
+    const auto it = std::find(all.columns.begin(), all.columns.end(), name + "_error");
+    const bool pair =
+        std::count(table.columns.begin(), table.columns.end(), std::string("wall_force_") + layer) +
+            std::count(table.columns.begin(), table.columns.end(),
+                       std::string("mobility_") + layer) ==
+        2;
+    if (it == all.columns.end() || !pair) continue;
+    const auto k = static_cast<std::size_t>(it - all.columns.begin());
+    e.columns.push_back(name);
+    for (std::size_t r = 0; r < table.rpm.size(); ++r) e.values[r].push_back(all.values[r][k]);
+  }
+  return e;
+}
+
+ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
+                     unsigned long long seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 1.0);
+  auto column = [](const ClosureRows& t, const std::string& name) {
+    const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+    return it == t.columns.end() ? -1 : static_cast<int>(it - t.columns.begin());
+  };
+  ClosureRows t = table;
+  for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      double& v = t.values[r][c];
+      v += errors.values[r][c] * z(rng);
+      const std::string& name = t.columns[c];
+      if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
+      // kappa_P <= 1: the period-averaged interface carries at most the top layer's weight;
+      // the model itself refuses r = kappa_P rho_b / rho_s > 1.
+      if (name == "pressure_factor") v = std::clamp(v, 0.0, std::min(1.0, 1.0 / density_ratio));
+    }
+    // With the free drifts' errors: f_l = c_l / m_ll from the drawn c_l and m_ll (the drawn
+    // f_l above is replaced); a layer drawn immobile keeps the nominal push (it does not move).
+    for (const char* layer : {"big", "small"}) {
+      const int e = column(errors, std::string("free_drift_") + layer);
+      const int f = column(t, std::string("wall_force_") + layer);
+      const int m = column(t, std::string("mobility_") + layer);
+      if (e < 0 || f < 0 || m < 0) continue;
+      const double c = table.values[r][f] * table.values[r][m] + errors.values[r][e] * z(rng);
+      const double mobility = t.values[r][m];
+      t.values[r][f] = mobility > 0 ? std::clamp(c / mobility, -100.0, 100.0) : table.values[r][f];
+    }
+  }
+  return t;
+}
+
+std::string closure_rows_csv(const ClosureRows& t) {
+  std::ostringstream s;
+  s << "frequency";
+  for (const auto& c : t.columns) s << "," << c;
+  s << "\n";
+  char text[40];
+  for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+    std::snprintf(text, sizeof text, "%.17g", t.rpm[r]);
+    s << text;
+    for (double v : t.values[r]) {
+      std::snprintf(text, sizeof text, "%.17g", v);
+      s << "," << text;
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+double best_frequency(const std::vector<double>& rpm, const std::vector<double>& sigma) {
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < sigma.size(); ++i)
+    if (sigma[i] > sigma[k]) k = i;
+  if (rpm.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (k == 0 || k + 1 >= rpm.size()) return rpm[k];
+  // Vertex of the parabola through (k-1, k, k+1), on a possibly uneven grid.
+  const double x0 = rpm[k - 1], x1 = rpm[k], x2 = rpm[k + 1];
+  const double y0 = sigma[k - 1], y1 = sigma[k], y2 = sigma[k + 1];
+  const double d = (x0 - x1) * (x0 - x2) * (x1 - x2);
+  const double a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
+  const double b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
+  if (!(a < 0)) return x1;
+  return std::clamp(-b / (2 * a), x0, x2);
+}
+
+PredictedCurve predict_curve(const ContinuumCase& c, const std::vector<double>& frequencies,
+                             double observation_cycles,
+                             const std::function<void(const PredictedPoint&)>& progress) {
+  PredictedCurve curve;
+  std::vector<double> steady, observed;
+  for (double rpm : frequencies) {
+    const ContinuumResult r = run_continuum(c, rpm);
+    PredictedPoint p;
+    p.rpm = rpm;
+    p.sigma_steady = r.final.segregation_index;
+    p.shift_steady = r.final.scaled_shift;
+    p.pressure_gradient = r.final.pressure_gradient;
+    p.kappa = r.final.kappa;
+    p.steady = r.report.steady;
+    dem::ShakingParameters shaking = c.experiment.shaking;
+    shaking.frequency_rpm = rpm;
+    const double t = observation_cycles * shaking.period();
+    if (p.steady && t >= r.report.time) {
+      p.sigma_observed = p.sigma_steady; // after the steady stop nothing changes
+    } else {
+      // A second run that ends exactly at t_obs (no steady stop, one output).
+      ContinuumCase to_t = c;
+      to_t.time.end_time = t;
+      to_t.time.output_interval = t;
+      to_t.time.steady_tolerance = 0;
+      p.sigma_observed = t > 0 ? run_continuum(to_t, rpm).final.segregation_index : 0.0;
+    }
+    curve.points.push_back(p);
+    steady.push_back(std::isfinite(p.sigma_steady) ? p.sigma_steady : -1.0);
+    observed.push_back(std::isfinite(p.sigma_observed) ? p.sigma_observed : -1.0);
+    if (progress) progress(p);
+  }
+  curve.best_steady = best_frequency(frequencies, steady);
+  curve.best_observed = best_frequency(frequencies, observed);
+  return curve;
+}
+
+} // namespace ratchet

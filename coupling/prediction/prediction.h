@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The optimal-frequency prediction of the calibrated continuum model: sigma_s(N), ybar_s(N,
+// psi), P'(N) and kappa(N) at steady state and at an observation time in cycles, N_opt, and
+// their uncertainty from the closure errors, propagated by resampling the table: each
+// resample draws every tabulated closure at every frequency from a normal distribution with
+// its standard error (independently) and reruns the sweep.
+
+#include "coupling/base/parameter_registry.h"
+#include "coupling/continuum_case.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ratchet {
+
+struct PredictionParameters {
+  double observation_cycles = 60; ///< when sigma_s is also reported, as the DEM reports it
+  int resamples = 16;             ///< resampled tables for the uncertainty (0: none)
+  int seed = 1;                   ///< of the resampling
+  std::string errors_file;        ///< calibration.csv; empty: the one beside the table
+  void declare(ParameterRegistry& r);
+};
+
+/// One frequency of a sweep.
+struct PredictedPoint {
+  double rpm = 0;
+  double sigma_steady = 0, sigma_observed = 0; ///< sigma_s at steady state / t_obs
+  std::vector<double> shift_steady;            ///< ybar_s(psi) at steady state
+  double pressure_gradient = 0, kappa = 0;     ///< P', kappa at steady state
+  bool steady = false;
+};
+
+struct PredictedCurve {
+  std::vector<PredictedPoint> points;
+  double best_steady = 0, best_observed = 0; ///< N_opt of each sigma_s(N)
+};
+
+/// A closure table as numbers: the column names after `frequency` and one row per frequency.
+struct ClosureRows {
+  std::vector<std::string> columns;
+  std::vector<double> rpm;
+  std::vector<std::vector<double>> values;
+};
+/// Reads a table without taper_angle (comments and header as ClosureTable). Throws
+/// std::invalid_argument naming the file.
+ClosureRows read_closure_rows(const std::string& path);
+/// The standard error of each closure of `table` at each of its frequencies, from the
+/// `<name>_error` columns of calibration.csv (the same frequencies), followed by the free
+/// drifts' errors (columns free_drift_big, free_drift_small) where it has them. Throws
+/// std::invalid_argument naming the file and what does not match.
+ClosureRows read_closure_errors(const std::string& path, const ClosureRows& table);
+/// One resample: each value plus its error times a standard normal draw, kept physical:
+/// mobilities, remixing >= 0, and kappa_P in [0, min(1, rho_s/rho_b)] (over a period the
+/// bottom layer carries at most the top one's weight; the model needs r <= 1). When `errors`
+/// holds free_drift_<layer> (from calibration.csv), the push is drawn as c_l / m_ll from the
+/// nearly independent free drift c_l and mobility m_ll.
+ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
+                     unsigned long long seed);
+std::string closure_rows_csv(const ClosureRows& t);
+
+/// N_opt of a sampled curve: the largest value, refined by the parabola through it and its
+/// neighbours (kept within them); an end point stays.
+double best_frequency(const std::vector<double>& rpm, const std::vector<double>& sigma);
+
+/// The sweep of a prepared case over `frequencies` (observation at `observation_cycles`).
+/// `progress` is called after each frequency. Throws std::runtime_error when a run fails.
+PredictedCurve predict_curve(const ContinuumCase& c, const std::vector<double>& frequencies,
+                             double observation_cycles,
+                             const std::function<void(const PredictedPoint&)>& progress = {});
+
+} // namespace ratchet

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// `ratchet predict`: the optimum of a sampled curve, the resampling of a closure table within
+// its errors, and the job on a table with errors (its answer, its files, its bad inputs).
+#include "coupling/io/json.h"
+#include "coupling/jobs/predict_job.h"
+#include "coupling/prediction/prediction.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+
+namespace ratchet {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Prediction, BestFrequencyIsTheVertexOfTheParabolaThroughTheLargestValue) {
+  // sigma = 1 - (N - 103.7)^2 / 400 sampled every 5 rpm: the parabola through three samples of
+  // a parabola is exact, also on an uneven grid.
+  std::vector<double> n{80, 85, 90, 95, 100, 106, 110, 120}, s;
+  for (double x : n) s.push_back(1 - (x - 103.7) * (x - 103.7) / 400);
+  EXPECT_NEAR(best_frequency(n, s), 103.7, 1e-9);
+  // A monotone curve: the end point, not an extrapolation.
+  EXPECT_EQ(best_frequency({80, 90, 100}, {0.1, 0.2, 0.3}), 100);
+  EXPECT_EQ(best_frequency({80, 90, 100}, {0.3, 0.2, 0.1}), 80);
+}
+
+ClosureRows small_table() {
+  ClosureRows t;
+  t.columns = {"wall_force_big", "mobility_small", "pressure_factor"};
+  t.rpm = {100, 110};
+  t.values = {{0.05, 0.01, 0.99}, {0.06, 0.2, 0.98}};
+  return t;
+}
+
+TEST(Prediction, ResamplesDrawWithinTheErrorsAndStayPhysical) {
+  const ClosureRows t = small_table();
+  ClosureRows e = t;
+  e.values = {{0, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(resample(t, e, 1.0, 1).values, t.values); // no error, no change
+  // Errors far larger than the values: many draws would be negative or kappa_P > 1; none is.
+  e.values = {{0.01, 0.5, 0.5}, {0.01, 0.5, 0.5}};
+  double sum = 0, sum2 = 0;
+  const int draws = 2000;
+  for (int k = 0; k < draws; ++k) {
+    const ClosureRows r = resample(t, e, 1.0, k);
+    for (const auto& row : r.values) {
+      EXPECT_GE(row[1], 0.0);
+      EXPECT_GE(row[2], 0.0);
+      EXPECT_LE(row[2], 1.0);
+    }
+    const double d = r.values[0][0] - t.values[0][0];
+    sum += d, sum2 += d * d;
+  }
+  // The unclipped column: mean 0 and standard deviation 0.01 (within 4 standard errors).
+  EXPECT_NEAR(sum / draws, 0, 4 * 0.01 / std::sqrt(draws));
+  EXPECT_NEAR(std::sqrt(sum2 / draws), 0.01, 4 * 0.01 / std::sqrt(2.0 * draws));
+}
+
+TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero) {
+  // Drawing (c, m) instead of (f, m): with no error on c = f m, every draw's f' m' is c.
+  ClosureRows t;
+  t.columns = {"wall_force_small", "mobility_small"};
+  t.rpm = {100};
+  t.values = {{0.05, 0.4}};
+  ClosureRows e = t;
+  e.values = {{0.01, 0.1}};
+  e.columns.push_back("free_drift_small");
+  e.values[0].push_back(0.0);
+  for (int k = 0; k < 200; ++k) {
+    const ClosureRows r = resample(t, e, 1.0, k);
+    if (r.values[0][1] > 0) EXPECT_NEAR(r.values[0][0] * r.values[0][1], 0.02, 1e-12);
+  }
+}
+
+/// A calibration folder: closures.csv and calibration.csv with errors of 5 %.
+fs::path write_calibration(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::vector<double> rpm{90, 95, 100, 105, 110, 115, 120};
+  std::ofstream t(dir / "closures.csv"), e(dir / "calibration.csv");
+  t << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
+       "diffusion_small,pressure_factor\n";
+  e << "frequency,wall_force_big_error,wall_force_small_error,mobility_big_error,"
+       "mobility_small_error,diffusion_big_error,diffusion_small_error,pressure_factor_error\n";
+  for (double n : rpm) {
+    const double g = (n - 80) / 40; // closures rising with the drive, as measured
+    const double v[7] = {0.02 * g, 0.012 * g, 1.0 * g, 0.5 * g * g, 0.02, 0.02, 0.9};
+    t << n;
+    e << n;
+    for (double x : v) t << "," << x, e << "," << 0.05 * x;
+    t << "\n", e << "\n";
+  }
+  return dir / "closures.csv";
+}
+
+int predict(const std::vector<std::string>& overrides, const fs::path& out) {
+  PredictJob job;
+  JobOptions o;
+  o.overrides = overrides;
+  o.output_dir = out.string();
+  o.force = true;
+  o.quiet = true;
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int code = run_job(job, o);
+  ::testing::internal::GetCapturedStdout();
+  ::testing::internal::GetCapturedStderr();
+  return code;
+}
+
+TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_predict_job";
+  fs::remove_all(dir);
+  const fs::path table = write_calibration(dir / "calibration");
+  const std::vector<std::string> base{"closures/source=table",
+                                      "closures/table file=" + table.string(),
+                                      "prediction/resamples=4", "time/end time=20000"};
+  ASSERT_EQ(predict(base, dir / "out"), 0);
+  const io::Json s = io::read_json((dir / "out" / "summary.json").string());
+  EXPECT_EQ(s["resamples"]["completed"].get<int>(), 4);
+  const double best = s["optimal_frequency_steady"]["nominal"].get<double>();
+  EXPECT_GE(best, 90);
+  EXPECT_LE(best, 120);
+  EXPECT_TRUE(s["optimal_frequency_steady"].contains("resampled_sd"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "prediction.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "resamples" / "closures_0003.csv"));
+
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> o = base;
+    o.insert(o.end(), extra.begin(), extra.end());
+    return predict(o, dir / "bad");
+  };
+  // A frequency outside the table: an error, never an extrapolation.
+  EXPECT_EQ(with({"sweep/frequencies=85, 100"}), 2);
+  // No table at all.
+  EXPECT_EQ(predict({"prediction/resamples=0"}, dir / "bad"), 2);
+  // An empty table.
+  std::ofstream(dir / "empty.csv") << "";
+  EXPECT_EQ(with({"closures/table file=" + (dir / "empty.csv").string()}), 2);
+  // Resampling without errors.
+  fs::copy_file(table, dir / "alone.csv");
+  EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string()}), 2);
+  EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0"}),
+            0);
+  // A table calibrated for another channel: the calibration's parameters.prm beside it.
+  std::ofstream(dir / "calibration" / "parameters.prm")
+      << "subsection channel\n  set taper angle = 45\nend\n";
+  EXPECT_EQ(with({}), 2);
+  EXPECT_EQ(with({"channel/taper angle=45"}), 0);
+}
+
+} // namespace
+} // namespace ratchet
