@@ -47,6 +47,9 @@ struct ThreadScratch {
   double wall_push[2] = {0, 0}; ///< axial (y) force of side and end walls per species, summed
   std::uint64_t pair_contacts = 0, wall_contacts = 0;
   std::vector<InterfaceContact> interface;
+  /// Contact virial sum F_i (x_i - x_j) over the pair contacts of a sampling step, yy and zz
+  /// components, by pair class (ContactVirial): the contact part of the bed's stress.
+  double virial_yy[3] = {0, 0, 0}, virial_zz[3] = {0, 0, 0};
   // Per-contact buffers of the batched pair kernel: the pair, its separation x_i - x_j, the
   // force F on i and F x n (the torque on either grain over its radius).
   std::vector<std::uint32_t> contact_i, contact_j;
@@ -60,7 +63,12 @@ struct ThreadScratch {
 
 struct ForceFlags {
   bool energy = false;   ///< accumulate dissipation and wall power
-  bool pressure = false; ///< record big-on-small interface contacts
+  bool pressure = false; ///< record big-on-small interface contacts and the contact virial
+};
+
+/// The contact virial of a sampling step by pair class: small-small, small-big, big-big.
+struct ContactVirial {
+  double yy[3] = {0, 0, 0}, zz[3] = {0, 0, 0};
 };
 
 } // namespace ratchet::dem

@@ -336,6 +336,7 @@ void DemSystem::force_phase(int t, ForceFlags flags) {
   s.dissipation = s.elastic = s.wall_force_x = s.base_force_z = 0;
   s.pair_contacts = s.wall_contacts = 0;
   s.interface.clear();
+  for (int k = 0; k < 3; ++k) s.virial_yy[k] = s.virial_zz[k] = 0;
   const auto t0 = Clock::now();
   compute_pair_forces(g, nl_, packed_, table_, geometry_.periodic(), flags, b, e, s);
   const auto t1 = Clock::now();
@@ -451,6 +452,13 @@ double DemSystem::base_force() const {
   double f = 0;
   for (const auto& s : scratch_) f += s.base_force_z;
   return f;
+}
+
+ContactVirial DemSystem::contact_virial() const {
+  ContactVirial v;
+  for (const auto& s : scratch_)
+    for (int k = 0; k < 3; ++k) v.yy[k] += s.virial_yy[k], v.zz[k] += s.virial_zz[k];
+  return v;
 }
 
 std::vector<InterfaceContact> DemSystem::interface_contacts() const {

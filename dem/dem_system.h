@@ -101,6 +101,8 @@ public:
   double elastic_energy() const;  ///< 1/2 k delta^2 of all contacts, last evaluation with energy
   /// Interface contacts recorded in the last force evaluation with flags.pressure.
   std::vector<InterfaceContact> interface_contacts() const;
+  /// The pair contacts' virial at the last force evaluation with the pressure flag.
+  ContactVirial contact_virial() const;
   const StageTimes& stage_times() const { return times_; }
   /// Stage times and list builds of the earlier parts of a resumed run.
   void restore_bookkeeping(const StageTimes& times, std::size_t list_builds);

@@ -17,7 +17,9 @@ void DiagnosticsParameters::declare(ParameterRegistry& r) {
   r.add("layerwise", layerwise, "Layerwise segregation index sigma_s^l(z), bins 1 d_s high.");
   r.add("layers", layers, "-", 1, 1000, "Number of layer bins from z = 0 upwards.");
   r.add("pressure", pressure,
-        "Interfacial pressure P_c + sigma^k_zz per bin, its gradient P' and kappa (appendix B).");
+        "Interfacial pressure P_c + sigma^k_zz per bin, its gradient P' and kappa (appendix B), "
+        "and the earth-pressure coefficient K = sigma_yy / sigma_zz of the bed and of each "
+        "layer (from the same sampled contacts).");
   r.add("pressure bins per section", pressure_bins_per_section, "-", 1, 1000,
         "Trapezoidal axial bins per section for the interfacial pressure.");
   r.add("energy", energy, "Energy balance: kinetic, potential, elastic, wall work, dissipation.");

@@ -234,6 +234,9 @@ void pair_block(const GrainStore& g, const NeighbourList& nl, const PackedState&
       const std::uint32_t i = cio[c], j = cjo[c];
       const Species si = sp[i], sj = sp[j];
       const double dy = cdy[c], dz = cdz[c];
+      const int pair_class = (si == big) + (sj == big); // 0 small-small, 1 mixed, 2 big-big
+      s.virial_yy[pair_class] += ofy[c] * dy;
+      s.virial_zz[pair_class] += ofz[c] * dz;
       if (si != sj && (si == big ? dz > 0 : dz < 0)) { // big grain above small grain
         const double d = std::sqrt(squared_norm(cdx[c], dy, dz)), ri = rad[i];
         // Contact point r_i along -n from grain i; downward force on the small grain positive.

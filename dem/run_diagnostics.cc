@@ -191,11 +191,53 @@ private:
 
 } // namespace
 
+/// K = sigma_yy / sigma_zz from the stress sums over the bed: the contact virial by pair class
+/// (the volume cancels in the ratio, which is the ratio of depth-integrated stresses the
+/// depth-averaged model uses) plus sum m v'v' about each species' mean velocity. Per layer:
+/// its own contacts and half the mixed ones. NaN where sigma_zz is zero (no contacts, no
+/// motion).
+class EarthPressure : public RunDiagnostic {
+public:
+  std::vector<std::string> columns(const DemSystem&) const override {
+    return {"earth_pressure", "earth_pressure_small", "earth_pressure_big"};
+  }
+  ForceFlags needs() const override { return {false, true}; }
+  void sample(DemSystem& system, RunState&, bool, std::vector<double>& row) override {
+    const ContactVirial w = system.contact_virial();
+    const GrainStore& g = system.grains();
+    double kyy[2] = {0, 0}, kzz[2] = {0, 0};
+    for (const Species sp : {small, big}) {
+      double m = 0, py = 0, pz = 0;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (g.species[i] == sp) m += g.mass[i], py += g.mass[i] * g.vy[i], pz += g.mass[i] * g.vz[i];
+      if (m <= 0) continue;
+      const double uy = py / m, uz = pz / m;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (g.species[i] == sp) {
+          kyy[sp] += g.mass[i] * (g.vy[i] - uy) * (g.vy[i] - uy);
+          kzz[sp] += g.mass[i] * (g.vz[i] - uz) * (g.vz[i] - uz);
+        }
+    }
+    auto ratio = [](double yy, double zz) {
+      return zz != 0 ? yy / zz : std::numeric_limits<double>::quiet_NaN();
+    };
+    const double yy_s = w.yy[0] + 0.5 * w.yy[1] + kyy[small],
+                 zz_s = w.zz[0] + 0.5 * w.zz[1] + kzz[small];
+    const double yy_b = w.yy[2] + 0.5 * w.yy[1] + kyy[big],
+                 zz_b = w.zz[2] + 0.5 * w.zz[1] + kzz[big];
+    row.insert(row.end(),
+               {ratio(yy_s + yy_b, zz_s + zz_b), ratio(yy_s, zz_s), ratio(yy_b, zz_b)});
+  }
+};
+
 RunDiagnostics make_diagnostics(const DiagnosticsParameters& p) {
   RunDiagnostics d;
   if (p.segregation) d.push_back(std::make_unique<Segregation>(p.shift_percentages));
   if (p.layerwise) d.push_back(std::make_unique<Layerwise>(p.layers));
-  if (p.pressure) d.push_back(std::make_unique<Pressure>(p.pressure_bins_per_section));
+  if (p.pressure) {
+    d.push_back(std::make_unique<Pressure>(p.pressure_bins_per_section));
+    d.push_back(std::make_unique<EarthPressure>());
+  }
   if (p.energy) d.push_back(std::make_unique<Energy>());
   if (p.transport) d.push_back(std::make_unique<AxialTransport>());
   d.push_back(std::make_unique<Health>());

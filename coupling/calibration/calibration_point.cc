@@ -97,6 +97,12 @@ std::vector<std::string> point_overrides(const ParameterValues& scene,
   return o;
 }
 
+const std::vector<std::string>& earth_pressure_columns() {
+  static const std::vector<std::string> c{"earth_pressure", "earth_pressure_small",
+                                          "earth_pressure_big"};
+  return c;
+}
+
 std::vector<std::string> measured_columns(int sections) {
   std::vector<std::string> c{
       "time",          "cycle",           "axial_shift_big", "axial_shift_small",
@@ -149,6 +155,11 @@ PointMeasurement measure_point(const dem::TimeSeries& series, int sections, doub
     for (std::size_t k = 0; k < p.size(); ++k) p[k] += ps[k] / sections;
   }
   m.pressure = block_mean(cycle, p, from_cycle, to, blocks);
+  if (series.column("earth_pressure") >= 0) {
+    m.earth_pressure = mean("earth_pressure");
+    m.earth_pressure_small = mean("earth_pressure_small");
+    m.earth_pressure_big = mean("earth_pressure_big");
+  }
   return m;
 }
 

@@ -45,6 +45,8 @@ struct PointMeasurement {
   Estimate diffusion_big, diffusion_small; ///< D = (d/dt of the drift-corrected MSD) / 2
   Estimate push_big, push_small;           ///< axial wall push per unit mass
   Estimate pressure;                       ///< interfacial pressure, mean over the sections
+  /// K = sigma_yy / sigma_zz of the whole bed and per layer (NaN where not measured).
+  Estimate earth_pressure, earth_pressure_small, earth_pressure_big;
   double from_cycle = 0, to_cycle = 0;
 };
 
@@ -59,12 +61,15 @@ struct CalibrationRun {
   std::vector<std::string> warnings; ///< from its summary.json (settling not converged, ...)
 };
 
-/// The time-series columns measure_point reads (for a cell of `sections` sections).
+/// The time-series columns measure_point reads (for a cell of `sections` sections), and the
+/// earth-pressure columns it reads where a run has them (runs made before they existed have
+/// not).
 std::vector<std::string> measured_columns(int sections);
+const std::vector<std::string>& earth_pressure_columns();
 
 /// Block averages over cycles [from_cycle, to_cycle] of a run's series, blocks of whole
-/// block_cycles (as many as fit, at least two). Throws std::invalid_argument when the series
-/// does not cover the window or lacks a column.
+/// block_cycles (as many as fit, at least two); K where the series has its columns. Throws
+/// std::invalid_argument when the series does not cover the window or lacks a column.
 PointMeasurement measure_point(const dem::TimeSeries& series, int sections, double from_cycle,
                                double to_cycle, double block_cycles);
 

@@ -30,26 +30,6 @@ double propagated_error(const std::function<double(const std::vector<double>&)>&
   return std::sqrt(std::max(0.0, var));
 }
 
-/// Mean over the runs of a quantity the imposed forces may change a little (remixing,
-/// pressure): the plain mean, so that runs with a small block error (which grows with the
-/// value) do not bias it, and as error the larger of the runs' scatter over sqrt(n) and the
-/// propagated block errors. NaN estimates are skipped.
-Estimate run_mean(const std::vector<Estimate>& v) {
-  std::vector<double> values;
-  double sum_var = 0;
-  for (const auto& e : v)
-    if (std::isfinite(e.value)) {
-      values.push_back(e.value);
-      sum_var += std::isfinite(e.error) ? e.error * e.error : 0.0;
-    }
-  Estimate m = mean_of(values);
-  if (!values.empty()) {
-    const double propagated = std::sqrt(sum_var) / values.size();
-    m.error = std::isfinite(m.error) ? std::max(m.error, propagated) : propagated;
-  }
-  return m;
-}
-
 struct DriftFit {
   Estimate intercept, own, cross; ///< c_l, m_ll, m_l(other)
   std::vector<double> theta;      ///< c, m_b-force, m_s-force
@@ -138,28 +118,34 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
     return (t[1] * t[3] - t[4] * t[0]) / (t[1] * t[5] - t[2] * t[4]);
   });
 
-  std::vector<Estimate> db, ds, p;
-  for (const auto& m : measured) {
-    db.push_back(m.diffusion_big);
-    ds.push_back(m.diffusion_small);
-    p.push_back(m.pressure);
-  }
-  c.diffusion_big = run_mean(db);
-  c.diffusion_small = run_mean(ds);
-  c.pressure = run_mean(p);
+  // Remixing, pressure and K describe the unforced bed: from its run. (Under an imposed
+  // force the layers shear and remix more; that run-to-run spread is not an error of them.)
+  bool unforced = false;
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (points[k].force_big == 0 && points[k].force_small == 0) {
+      const PointMeasurement& m = measured[k];
+      c.diffusion_big = m.diffusion_big, c.diffusion_small = m.diffusion_small;
+      c.pressure = m.pressure;
+      c.push_big = m.push_big, c.push_small = m.push_small;
+      c.earth_pressure = m.earth_pressure;
+      c.earth_pressure_small = m.earth_pressure_small;
+      c.earth_pressure_big = m.earth_pressure_big;
+      unforced = true;
+    }
+  if (!unforced)
+    throw std::invalid_argument("calibration at " + std::to_string(rpm) +
+                                " rpm: no run without an imposed force");
   c.pressure_factor = Estimate{c.pressure.value / big_weight_per_area,
                                c.pressure.error / big_weight_per_area, c.pressure.blocks};
-  for (std::size_t k = 0; k < points.size(); ++k)
-    if (points[k].force_big == 0 && points[k].force_small == 0)
-      c.push_big = measured[k].push_big, c.push_small = measured[k].push_small;
 
   const std::pair<const char*, const Estimate*> tabulated[] = {
       {"wall_force_big", &c.wall_force_big},  {"wall_force_small", &c.wall_force_small},
       {"mobility_big", &c.mobility_big},      {"mobility_small", &c.mobility_small},
       {"diffusion_big", &c.diffusion_big},    {"diffusion_small", &c.diffusion_small},
-      {"pressure_factor", &c.pressure_factor}};
+      {"pressure_factor", &c.pressure_factor}, {"earth_pressure", &c.earth_pressure}};
   c.worst_relative_error = 0;
   for (const auto& [name, e] : tabulated) {
+    if (e == &c.earth_pressure && std::isnan(e->value)) continue; // not measured: not tabulated
     const double r = std::isfinite(e->relative_error()) ? e->relative_error() : INFINITY;
     if (r >= c.worst_relative_error || c.worst_closure.empty())
       c.worst_relative_error = r, c.worst_closure = name;

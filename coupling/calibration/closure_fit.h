@@ -8,7 +8,7 @@
 // f_l = c_l / m_ll (the push that reproduces the free drift with the diagonal mobility the
 // continuum uses), the push with the full mobility matrix M^-1 c (the imposed forces -M^-1 c
 // stop both layers) and a linearity measure (reduced chi^2). Remixing
-// D_l and the interfacial pressure are means over the runs; kappa_P = P / (rho_b g h_b).
+// D_l, the interfacial pressure and K come from the unforced run; kappa_P = P / (rho_b g h_b).
 
 #include "coupling/base/block_average.h"
 #include "coupling/calibration/calibration_point.h"
@@ -33,6 +33,9 @@ struct FrequencyClosures {
   Estimate pressure;                       ///< interfacial pressure [rho_s g d_s]
   Estimate pressure_factor;                ///< kappa_P = P / (rho_b g h_b) [-]
   Estimate push_big, push_small; ///< wall push per unit mass measured in the unforced run [g]
+  /// K = sigma_yy / sigma_zz, whole bed and per layer, from the unforced run (NaN if it did
+  /// not measure it) [-].
+  Estimate earth_pressure, earth_pressure_small, earth_pressure_big;
   double linearity_big = 0, linearity_small = 0; ///< reduced chi^2 of the drift fits
   int runs = 0;
   double window_cycles = 0; ///< averaging window of each run

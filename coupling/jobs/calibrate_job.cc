@@ -177,8 +177,18 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
   }
   r.seconds = wall_now() - t0;
   r.warnings = run_warnings(dir);
-  const dem::TimeSeries series = io::read_time_series_h5((dir / "time_series.h5").string(),
-                                                         measured_columns(calibration_.sections));
+  const std::string series_file = (dir / "time_series.h5").string();
+  dem::TimeSeries series =
+      io::read_time_series_h5(series_file, measured_columns(calibration_.sections));
+  try { // K: absent from runs made before the earth-pressure columns existed
+    const dem::TimeSeries k = io::read_time_series_h5(series_file, earth_pressure_columns());
+    if (k.rows.size() == series.rows.size()) {
+      series.columns.insert(series.columns.end(), k.columns.begin(), k.columns.end());
+      for (std::size_t i = 0; i < k.rows.size(); ++i)
+        series.rows[i].insert(series.rows[i].end(), k.rows[i].begin(), k.rows[i].end());
+    }
+  } catch (const std::runtime_error&) {
+  }
   r.measured = measure_point(series, calibration_.sections, calibration_.transient_cycles, cycles,
                              calibration_.block_cycles);
   return r;

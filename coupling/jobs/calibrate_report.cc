@@ -47,6 +47,9 @@ std::vector<Column> closure_columns() {
   estimate("cross_small_big", &FrequencyClosures::cross_small_big);
   estimate("matrix_push_big", &FrequencyClosures::matrix_push_big);
   estimate("matrix_push_small", &FrequencyClosures::matrix_push_small);
+  estimate("earth_pressure", &FrequencyClosures::earth_pressure);
+  estimate("earth_pressure_small", &FrequencyClosures::earth_pressure_small);
+  estimate("earth_pressure_big", &FrequencyClosures::earth_pressure_big);
   estimate("free_drift_big", &FrequencyClosures::free_drift_big);
   estimate("free_drift_small", &FrequencyClosures::free_drift_small);
   estimate("push_big", &FrequencyClosures::push_big);
@@ -64,22 +67,34 @@ std::vector<Column> closure_columns() {
 
 /// The table the continuum reads. Mobility and remixing cannot be negative: a negative value
 /// (a layer that does not move, m ~ 0 within the noise) is written as 0, with a warning when it
-/// is negative by more than two standard errors. kappa_P is at most 1: averaged over a period,
-/// the vertical momentum balance of the top layer makes the interfacial pressure its weight
-/// less what the side walls carry. A closure the fit could not determine is an error.
+/// is negative by more than two standard errors. kappa_P is capped at rho_s / rho_b, the
+/// two-layer model's limit r = kappa_P rho_b / rho_s <= 1 (beyond it the model is ill-posed),
+/// with a warning when the measurement exceeds it by more than two standard errors: the
+/// interface is then not sharp (small grains above big ones load it), which the model does not
+/// describe. A closure the fit could not determine is an error.
 std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& warnings) {
+  double density_ratio = 1;
+  for (const auto& [name, value] : r.scene)
+    if (name == "grains/density ratio") density_ratio = std::stod(value);
   std::ostringstream s;
   s << "# Closures from 'ratchet calibrate' (Ratchet " << kVersion << ") of "
     << (r.case_file.empty() ? "the default case" : r.case_file)
     << ". Standard errors, cross-coupling and runs: calibration.csv.\n";
+  // K only where every frequency measured it (runs made before the stress diagnostic: the
+  // model's constant K applies).
+  const bool with_k = std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
+    return std::isfinite(f.earth_pressure.value);
+  });
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
-       "diffusion_small,pressure_factor\n";
+       "diffusion_small,pressure_factor"
+    << (with_k ? ",earth_pressure" : "") << "\n";
   for (const auto& f : r.closures) {
-    const std::pair<const char*, const Estimate*> closures[] = {
-        {"wall_force_big", &f.wall_force_big},  {"wall_force_small", &f.wall_force_small},
-        {"mobility_big", &f.mobility_big},      {"mobility_small", &f.mobility_small},
-        {"diffusion_big", &f.diffusion_big},    {"diffusion_small", &f.diffusion_small},
+    std::vector<std::pair<const char*, const Estimate*>> closures = {
+        {"wall_force_big", &f.wall_force_big}, {"wall_force_small", &f.wall_force_small},
+        {"mobility_big", &f.mobility_big},     {"mobility_small", &f.mobility_small},
+        {"diffusion_big", &f.diffusion_big},   {"diffusion_small", &f.diffusion_small},
         {"pressure_factor", &f.pressure_factor}};
+    if (with_k) closures.push_back({"earth_pressure", &f.earth_pressure});
     s << csv_number(f.rpm);
     for (const auto& [name, e] : closures) {
       if (!std::isfinite(e->value))
@@ -93,7 +108,15 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
                              csv_number(f.rpm) + " rpm is negative beyond its noise; written as 0");
         v = 0;
       }
-      if (n == "pressure_factor") v = std::min(v, 1.0);
+      if (n == "pressure_factor" && v > 1 / density_ratio) {
+        if (v - 2 * e->error > 1 / density_ratio)
+          warnings.push_back("pressure_factor = " + csv_number(v) + " +- " + csv_number(e->error) +
+                             " at " + csv_number(f.rpm) +
+                             " rpm exceeds the model's limit rho_s/rho_b = " +
+                             csv_number(1 / density_ratio) +
+                             " (the interface is not sharp); written as the limit");
+        v = 1 / density_ratio;
+      }
       s << "," << csv_number(v);
     }
     s << "\n";

@@ -147,9 +147,8 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double
       v += errors.values[r][c] * z(rng);
       const std::string& name = t.columns[c];
       if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
-      // kappa_P <= 1: the period-averaged interface carries at most the top layer's weight;
-      // the model itself refuses r = kappa_P rho_b / rho_s > 1.
-      if (name == "pressure_factor") v = std::clamp(v, 0.0, std::min(1.0, 1.0 / density_ratio));
+      // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
+      if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);
     }
     // With the free drifts' errors: f_l = c_l / m_ll from the drawn c_l and m_ll (the drawn
     // f_l above is replaced); a layer drawn immobile keeps the nominal push (it does not move).

@@ -52,8 +52,8 @@ ClosureRows read_closure_rows(const std::string& path);
 /// std::invalid_argument naming the file and what does not match.
 ClosureRows read_closure_errors(const std::string& path, const ClosureRows& table);
 /// One resample: each value plus its error times a standard normal draw, kept physical:
-/// mobilities, remixing >= 0, and kappa_P in [0, min(1, rho_s/rho_b)] (over a period the
-/// bottom layer carries at most the top one's weight; the model needs r <= 1). When `errors`
+/// mobilities, remixing >= 0, and kappa_P in [0, rho_s/rho_b] (the model's limit r <= 1, as
+/// the calibration writes the table). When `errors`
 /// holds free_drift_<layer> (from calibration.csv), the push is drawn as c_l / m_ll from the
 /// nearly independent free drift c_l and mobility m_ll.
 ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,

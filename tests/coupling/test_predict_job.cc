@@ -39,7 +39,8 @@ TEST(Prediction, ResamplesDrawWithinTheErrorsAndStayPhysical) {
   ClosureRows e = t;
   e.values = {{0, 0, 0}, {0, 0, 0}};
   EXPECT_EQ(resample(t, e, 1.0, 1).values, t.values); // no error, no change
-  // Errors far larger than the values: many draws would be negative or kappa_P > 1; none is.
+  // Errors far larger than the values: many draws would be negative or kappa_P > 1 (r > 1 for
+  // equal densities); none is.
   e.values = {{0.01, 0.5, 0.5}, {0.01, 0.5, 0.5}};
   double sum = 0, sum2 = 0;
   const int draws = 2000;
@@ -70,7 +71,9 @@ TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero
   e.values[0].push_back(0.0);
   for (int k = 0; k < 200; ++k) {
     const ClosureRows r = resample(t, e, 1.0, k);
-    if (r.values[0][1] > 0) EXPECT_NEAR(r.values[0][0] * r.values[0][1], 0.02, 1e-12);
+    if (r.values[0][1] > 0) {
+      EXPECT_NEAR(r.values[0][0] * r.values[0][1], 0.02, 1e-12);
+    }
   }
 }
 

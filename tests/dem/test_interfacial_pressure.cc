@@ -68,6 +68,44 @@ TEST(InterfacialPressure, BigLayerWeightIsCarriedByTheInterface) {
   EXPECT_NEAR(profile_sum, carried, 1e-9 * std::abs(carried));
 }
 
+TEST(ContactVirial, OfAStaticBedBalancesTheMomentOfItsWeight) {
+  // The stress behind K: for a bed at rest, sum_i x_i F_i = 0 over all forces gives for the
+  // pair contacts' virial W_zz = sum_i F_ij,z (z_i - z_j) = sum_i m_i g z_i - sum_base z_i F_i.
+  // Small grains only: base contacts at z = r = 0.5 (less an overlap of ~1e-5) carry the whole
+  // weight (dashpot-only wall friction vanishes at rest), so W_zz = g sum_i m_i (z_i - 1/2).
+  // Residual motion of the settled bed (kinetic energy 1e-5 per grain): 1 %, as above.
+  ChannelParameters channel;
+  channel.sections = 1;
+  const ChannelGeometry geo(channel);
+  SpeciesParameters sp;
+  sp.small_count = 400, sp.big_count = 0;
+  ContactParameters cp;
+  cp.normal_stiffness = 1e5;
+  IntegrationParameters ip;
+  ShakingParameters sh;
+  DemSystem sys(sp, cp, geo, ip, sh);
+  InitialStateParameters init;
+  insert_random(sys, sp, init);
+  sys.prepare();
+  init.settle_max_time = 60;
+  ASSERT_TRUE(settle(sys, init).converged);
+  const GrainStore& g = sys.grains();
+  double moment = 0, w_zz = 0, w_yy = 0;
+  const int samples = 20;
+  for (int k = 0; k < samples; ++k) {
+    sys.advance(199);
+    sys.step({false, true});
+    const ContactVirial v = sys.contact_virial();
+    EXPECT_EQ(v.zz[1] + v.zz[2] + v.yy[1] + v.yy[2], 0.0); // no big grain, no such contact
+    w_zz += v.zz[0] / samples, w_yy += v.yy[0] / samples;
+    for (std::size_t i = 0; i < g.size(); ++i) moment += g.mass[i] * (g.z[i] - 0.5) / samples;
+  }
+  EXPECT_NEAR(w_zz, moment, 0.01 * moment);
+  // A granular bed at rest carries horizontal stress too, less than the vertical one.
+  EXPECT_GT(w_yy, 0);
+  EXPECT_LT(w_yy, w_zz);
+}
+
 TEST(InterfacialPressure, LinearFitRecoversASlope) {
   EXPECT_NEAR(fitted_slope({0.5, 1.5, 2.5, 3.5}, {1.0, 3.0, 5.0, 7.0}), 2.0, 1e-12);
   EXPECT_NEAR(fitted_slope({1, 2, 3}, {4, 4, 4}), 0.0, 1e-12);

@@ -32,7 +32,7 @@ TEST(RunDiagnostics, ParametersChooseThePapersDiagnosticsAndHealthIsAlwaysThere)
   p.segregation = false, p.layerwise = false, p.pressure = false, p.energy = false;
   EXPECT_EQ(make_diagnostics(p).size(), 1u); // health
   p.segregation = p.layerwise = p.pressure = p.energy = true;
-  EXPECT_EQ(make_diagnostics(p).size(), 5u);
+  EXPECT_EQ(make_diagnostics(p).size(), 6u); // pressure brings K (earth pressure) too
 }
 
 TEST(RunDiagnostics, ARegisteredEstimatorIsSampledAtEveryRow) {
