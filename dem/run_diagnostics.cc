@@ -209,7 +209,8 @@ public:
     for (const Species sp : {small, big}) {
       double m = 0, py = 0, pz = 0;
       for (std::size_t i = 0; i < g.size(); ++i)
-        if (g.species[i] == sp) m += g.mass[i], py += g.mass[i] * g.vy[i], pz += g.mass[i] * g.vz[i];
+        if (g.species[i] == sp)
+          m += g.mass[i], py += g.mass[i] * g.vy[i], pz += g.mass[i] * g.vz[i];
       if (m <= 0) continue;
       const double uy = py / m, uz = pz / m;
       for (std::size_t i = 0; i < g.size(); ++i)
@@ -225,8 +226,7 @@ public:
                  zz_s = w.zz[0] + 0.5 * w.zz[1] + kzz[small];
     const double yy_b = w.yy[2] + 0.5 * w.yy[1] + kyy[big],
                  zz_b = w.zz[2] + 0.5 * w.zz[1] + kzz[big];
-    row.insert(row.end(),
-               {ratio(yy_s + yy_b, zz_s + zz_b), ratio(yy_s, zz_s), ratio(yy_b, zz_b)});
+    row.insert(row.end(), {ratio(yy_s + yy_b, zz_s + zz_b), ratio(yy_s, zz_s), ratio(yy_b, zz_b)});
   }
 };
 

@@ -139,9 +139,9 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
                                c.pressure.error / big_weight_per_area, c.pressure.blocks};
 
   const std::pair<const char*, const Estimate*> tabulated[] = {
-      {"wall_force_big", &c.wall_force_big},  {"wall_force_small", &c.wall_force_small},
-      {"mobility_big", &c.mobility_big},      {"mobility_small", &c.mobility_small},
-      {"diffusion_big", &c.diffusion_big},    {"diffusion_small", &c.diffusion_small},
+      {"wall_force_big", &c.wall_force_big},   {"wall_force_small", &c.wall_force_small},
+      {"mobility_big", &c.mobility_big},       {"mobility_small", &c.mobility_small},
+      {"diffusion_big", &c.diffusion_big},     {"diffusion_small", &c.diffusion_small},
       {"pressure_factor", &c.pressure_factor}, {"earth_pressure", &c.earth_pressure}};
   c.worst_relative_error = 0;
   for (const auto& [name, e] : tabulated) {

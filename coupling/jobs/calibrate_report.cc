@@ -90,9 +90,9 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
     << (with_k ? ",earth_pressure" : "") << "\n";
   for (const auto& f : r.closures) {
     std::vector<std::pair<const char*, const Estimate*>> closures = {
-        {"wall_force_big", &f.wall_force_big}, {"wall_force_small", &f.wall_force_small},
-        {"mobility_big", &f.mobility_big},     {"mobility_small", &f.mobility_small},
-        {"diffusion_big", &f.diffusion_big},   {"diffusion_small", &f.diffusion_small},
+        {"wall_force_big", &f.wall_force_big},  {"wall_force_small", &f.wall_force_small},
+        {"mobility_big", &f.mobility_big},      {"mobility_small", &f.mobility_small},
+        {"diffusion_big", &f.diffusion_big},    {"diffusion_small", &f.diffusion_small},
         {"pressure_factor", &f.pressure_factor}};
     if (with_k) closures.push_back({"earth_pressure", &f.earth_pressure});
     s << csv_number(f.rpm);
@@ -110,11 +110,11 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
       }
       if (n == "pressure_factor" && v > 1 / density_ratio) {
         if (v - 2 * e->error > 1 / density_ratio)
-          warnings.push_back("pressure_factor = " + csv_number(v) + " +- " + csv_number(e->error) +
-                             " at " + csv_number(f.rpm) +
-                             " rpm exceeds the model's limit rho_s/rho_b = " +
-                             csv_number(1 / density_ratio) +
-                             " (the interface is not sharp); written as the limit");
+          warnings.push_back(
+              "pressure_factor = " + csv_number(v) + " +- " + csv_number(e->error) + " at " +
+              csv_number(f.rpm) +
+              " rpm exceeds the model's limit rho_s/rho_b = " + csv_number(1 / density_ratio) +
+              " (the interface is not sharp); written as the limit");
         v = 1 / density_ratio;
       }
       s << "," << csv_number(v);
