@@ -23,17 +23,6 @@ double& closure_field(ClosureValues& v, int column) {
   return *fields[column];
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-  }
-  return out;
-}
-
 /// Allowed values of a closure, as constant (parameter) or in a table column.
 struct ClosureRange {
   double min, max;

@@ -2,6 +2,7 @@
 #include "coupling/base/input_file.h"
 
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 namespace ratchet {
@@ -18,6 +19,17 @@ std::ifstream open_input_file(const std::string& what, const std::string& path) 
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(what + " cannot be opened");
   return in;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  return out;
 }
 
 } // namespace ratchet

@@ -30,17 +30,6 @@ void PredictionParameters::declare(ParameterRegistry& r) {
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-  }
-  return out;
-}
-
 /// Header and numeric rows of a CSV file ('#' comments).
 ClosureRows read_numeric_csv(const std::string& what, const std::string& path) {
   std::ifstream in = open_input_file(what, path);
@@ -51,7 +40,7 @@ ClosureRows read_numeric_csv(const std::string& what, const std::string& path) {
   while (std::getline(in, line)) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = split_csv(line);
     if (!header) {
       if (cells.empty() || cells[0] != "frequency")
         throw std::invalid_argument(what + ", line " + std::to_string(number) +
