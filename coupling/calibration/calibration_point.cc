@@ -26,21 +26,12 @@ std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double
   return points;
 }
 
-ParameterValues parse_definition(const std::string& definition) {
-  ParameterValues v;
-  std::istringstream in(definition);
-  for (std::string line; std::getline(in, line);)
-    if (const auto eq = line.find(" = "); eq != std::string::npos)
-      v.emplace_back(line.substr(0, eq), line.substr(eq + 3));
-  return v;
-}
-
 namespace {
 
 const std::string& value_of(const ParameterValues& v, const std::string& name) {
-  for (const auto& [n, value] : v)
-    if (n == name) return value;
-  throw std::logic_error("calibration: the scene has no parameter " + name);
+  const auto it = v.find(name);
+  if (it == v.end()) throw std::logic_error("calibration: the scene has no parameter " + name);
+  return it->second;
 }
 
 std::string number(double v) {

@@ -9,6 +9,7 @@
 #include "coupling/calibration/calibration_parameters.h"
 #include "dem/run.h"
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,9 +26,9 @@ struct CalibrationPoint {
 /// then on the small one.
 std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes);
 
-/// Parameter values "section/name" -> value, as a job's definition lists them.
-using ParameterValues = std::vector<std::pair<std::string, std::string>>;
-ParameterValues parse_definition(const std::string& definition);
+/// Parameter values "section/name" -> value, as a job's definition lists them
+/// (definition_values in coupling/jobs/job.h).
+using ParameterValues = std::map<std::string, std::string>;
 
 /// The DEM case of a point as --set overrides: every parameter of the scene (calibration/*
 /// dropped), then the periodic cell (calibration/sections, grain counts scaled to keep the fill

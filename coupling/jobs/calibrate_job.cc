@@ -81,7 +81,7 @@ std::string CalibrateJob::default_output_directory() const {
 std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resuming*/) {
   const dem::ChannelGeometry geometry = scene_.prepare();
   calibration_.check();
-  scene_values_ = parse_definition(definition());
+  scene_values_ = definition_values(definition());
   // The cell's big grains over its base area: the weight rho_b g h_b that kappa_P divides.
   const auto& grains = scene_.experiment.grains;
   const double cell_area =
@@ -139,12 +139,9 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
       throw std::runtime_error("the calibration run at " + p.label() + " is missing from " +
                                dir.string() + " after the rank that ran it finished");
     fs::create_directories(dir);
-    const JobOptions fresh = [&] {
-      JobOptions f = o;
-      f.force = true;
-      f.quiet = true; // its progress lines would only fill the log
-      return f;
-    }();
+    JobOptions fresh = o;
+    fresh.force = true;
+    fresh.quiet = true; // its progress lines would only fill the log
     auto run = [&](const JobOptions& options) {
       OutputToFile log(dir / "log.txt");
       DemJob job;

@@ -74,8 +74,8 @@ std::vector<Column> closure_columns() {
 /// describe. A closure the fit could not determine is an error.
 std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& warnings) {
   double density_ratio = 1;
-  for (const auto& [name, value] : r.scene)
-    if (name == "grains/density ratio") density_ratio = std::stod(value);
+  if (const auto it = r.scene.find("grains/density ratio"); it != r.scene.end())
+    density_ratio = std::stod(it->second);
   std::ostringstream s;
   s << "# Closures from 'ratchet calibrate' (Ratchet " << kVersion << ") of "
     << (r.case_file.empty() ? "the default case" : r.case_file)

@@ -32,19 +32,9 @@ std::vector<std::string> DemJob::resume_changeable() const {
 }
 
 namespace {
-/// "section/name = value" lines as name -> value.
-std::map<std::string, std::string> by_name(const std::string& definition) {
-  std::map<std::string, std::string> m;
-  std::istringstream in(definition);
-  for (std::string line; std::getline(in, line);)
-    if (const auto eq = line.find(" = "); eq != std::string::npos)
-      m[line.substr(0, eq)] = line.substr(eq + 3);
-  return m;
-}
-
 /// The first parameters where two definitions differ, as "name was A, now B".
 std::string differences(const std::string& was, const std::string& now) {
-  const auto a = by_name(was), b = by_name(now);
+  const auto a = definition_values(was), b = definition_values(now);
   std::string out;
   int shown = 0;
   auto note = [&](const std::string& name, const std::string& x, const std::string& y) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 
 namespace ratchet {
 
@@ -150,6 +151,15 @@ void write_failure_summary(Job& job, OutputFolder& out, const std::string& error
 }
 
 } // namespace
+
+std::map<std::string, std::string> definition_values(const std::string& definition) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(definition);
+  for (std::string line; std::getline(in, line);)
+    if (const auto eq = line.find(" = "); eq != std::string::npos)
+      m[line.substr(0, eq)] = line.substr(eq + 3);
+  return m;
+}
 
 std::string checked_definition(Job& job, const JobOptions& opt) {
   io::ParameterFile file;

@@ -17,6 +17,7 @@
 
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,9 @@ private:
 
 /// Everything between the command line and the job: returns the exit code.
 int run_job(Job& job, const JobOptions& options);
+
+/// A definition's "section/name = value" lines as name -> value.
+std::map<std::string, std::string> definition_values(const std::string& definition);
 
 /// Parse and check a job's case as run_job would (declare, case file, --set, prepare) without
 /// writing anything, and return its definition(): for a job run from inside another (the

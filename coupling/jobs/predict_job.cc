@@ -33,11 +33,7 @@ void PredictJob::check_scene(const std::string& path) const {
   } catch (const std::exception& e) {
     throw ParameterError("the calibration's parameters " + path + " cannot be read: " + e.what());
   }
-  std::map<std::string, std::string> mine;
-  std::istringstream in(definition());
-  for (std::string line; std::getline(in, line);)
-    if (const auto eq = line.find(" = "); eq != std::string::npos)
-      mine[line.substr(0, eq)] = line.substr(eq + 3);
+  const auto mine = definition_values(definition());
   std::string differences;
   int shown = 0;
   for (const auto& [name, value] : calibration.values()) {

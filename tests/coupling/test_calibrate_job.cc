@@ -6,6 +6,7 @@
 #include "coupling/calibration/calibration_point.h"
 #include "coupling/io/json.h"
 #include "coupling/jobs/calibrate_job.h"
+#include "tests/coupling/quiet_job.h"
 
 #include <filesystem>
 #include <fstream>
@@ -45,18 +46,7 @@ std::vector<std::string> tiny_calibration(const fs::path& cache, const std::stri
 
 int calibrate(const std::vector<std::string>& overrides, const fs::path& out) {
   CalibrateJob job;
-  JobOptions o;
-  o.overrides = overrides;
-  o.output_dir = out.string();
-  o.force = true;
-  o.quiet = true;
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int code = run_job(job, o);
-  ::testing::internal::GetCapturedStdout();
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  if (code != 0) std::fprintf(stderr, "%s", err.c_str());
-  return code;
+  return testing::run_job_quietly(job, overrides, out);
 }
 
 TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
@@ -117,7 +107,7 @@ TEST(CalibrationPoint, TheShortRunIsTheScenesPeriodicCellAtTheScenesFill) {
   EXPECT_EQ(last("run/cycles"), "10");
   EXPECT_EQ(last("calibration/sections"), ""); // not a DEM parameter
   ParameterValues walls = scene;
-  walls[1].second = "walls.txt";
+  walls["channel/sidewall file"] = "walls.txt";
   EXPECT_THROW(point_overrides(walls, c, {90, 0, 0}, 10), ParameterError);
 }
 

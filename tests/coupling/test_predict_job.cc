@@ -4,6 +4,7 @@
 #include "coupling/io/json.h"
 #include "coupling/jobs/predict_job.h"
 #include "coupling/prediction/prediction.h"
+#include "tests/coupling/quiet_job.h"
 
 #include <cmath>
 #include <filesystem>
@@ -99,17 +100,7 @@ fs::path write_calibration(const fs::path& dir) {
 
 int predict(const std::vector<std::string>& overrides, const fs::path& out) {
   PredictJob job;
-  JobOptions o;
-  o.overrides = overrides;
-  o.output_dir = out.string();
-  o.force = true;
-  o.quiet = true;
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int code = run_job(job, o);
-  ::testing::internal::GetCapturedStdout();
-  ::testing::internal::GetCapturedStderr();
-  return code;
+  return testing::run_job_quietly(job, overrides, out);
 }
 
 TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
