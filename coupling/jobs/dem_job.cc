@@ -6,6 +6,7 @@
 #include "coupling/version.h"
 #include "dem/checkpoint.h"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -76,7 +77,10 @@ void DemJob::check_resume(const std::filesystem::path& dir) {
   }
   const double omega = case_.experiment.shaking.omega();
   const double cycle = checkpoint_->run.shaking_step * checkpoint_->dt * omega / (2 * units::pi);
-  if (case_.run.cycles < cycle)
+  // Compared in steps, as the run counts them: the checkpoint a finished run leaves lies up to
+  // half a step past run/cycles, and resuming from it only writes the results again.
+  const auto run_steps = std::llround(case_.run.cycles * 2 * units::pi / omega / checkpoint_->dt);
+  if (run_steps < static_cast<long long>(checkpoint_->run.shaking_step))
     throw ParameterError("run/cycles = " + format_number(case_.run.cycles) +
                          " ends before the checkpoint at cycle " + format_number(cycle) +
                          " (allowed: run/cycles >= " + format_number(cycle) + ")");
@@ -117,7 +121,11 @@ Status DemJob::run(OutputFolder& out, const JobOptions& opt) {
   // like a periodic one after a list rebuild, and without the final snapshot, which a
   // continuation writes again at its own end.
   if (case_.run.checkpoint_interval > 0 && !result.stopped_by_loss) {
+    // The rebuild is the checkpoint's, not the run's: left uncounted, so that a resume from here
+    // (a kill before the results are written) reports the run's own list builds.
+    const std::size_t builds = system.neighbours().builds;
     run_->system().rebuild();
+    run_->system().restore_bookkeeping(system.stage_times(), builds);
     dem::RunState state = run_->shaking().state();
     --state.snapshots_written;
     state.wall_seconds = run_->shaking().run_wall_seconds();

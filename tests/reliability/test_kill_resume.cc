@@ -123,6 +123,33 @@ std::vector<std::string> run_args(const fs::path& dir) {
           "--threads",    "1"};
 }
 
+// A kill after the checkpoint a finished run leaves at its end, but before its results are all
+// written: the resume has no step left to take (the checkpoint lies up to half a step past
+// run/cycles) and writes the same results again.
+TEST(KillResume, AResumeFromTheFinalCheckpointWritesTheSameResults) {
+  TempDir tmp("kill-final");
+  const fs::path cwd = tmp / "cwd", ref = tmp / "reference", run = tmp / "resumed";
+  fs::create_directories(cwd);
+  const ProcessResult r = run_process(run_args(ref), {120, cwd});
+  ASSERT_TRUE(r.exited() && r.exit_code == 0) << r.describe();
+  ASSERT_TRUE(fs::exists(ref / "checkpoint.bin"));
+  fs::copy(ref, run, fs::copy_options::recursive);
+  fs::remove(run / "time_series.csv");
+  fs::remove(run / "summary.json");
+  const ProcessResult again =
+      run_process({kExe, "dem", "--resume", "--output-dir", run.string(), "--quiet"}, {120, cwd});
+  ASSERT_TRUE(again.exited() && again.exit_code == 0) << again.describe();
+  EXPECT_EQ(read_file(run / "time_series.csv"), read_file(ref / "time_series.csv"));
+  const auto physics_of = [](const fs::path& dir) {
+    nlohmann::json j = nlohmann::json::parse(read_file(dir / "summary.json"));
+    for (const char* key :
+         {"wall_seconds", "particle_steps_per_second", "stage_seconds", "resumed", "warnings"})
+      j.erase(key);
+    return j;
+  };
+  EXPECT_EQ(physics_of(run), physics_of(ref)) << "summary.json differs beyond its timings";
+}
+
 TEST(KillResume, ResultsAreThoseOfAnUninterruptedRun) {
   const std::uint64_t seed = test_seed("RATCHET_KILL_SEED", std::random_device{}());
   std::mt19937_64 rng(seed);
