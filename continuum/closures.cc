@@ -19,7 +19,7 @@ namespace {
 double& closure_field(ClosureValues& v, int column) {
   double* fields[] = {&v.wall_force_big,  &v.wall_force_small, &v.mobility_big,
                       &v.mobility_small,  &v.diffusion_big,    &v.diffusion_small,
-                      &v.pressure_factor, &v.earth_pressure};
+                      &v.pressure_factor, &v.earth_pressure,   &v.mobility_coupling};
   return *fields[column];
 }
 
@@ -28,8 +28,9 @@ struct ClosureRange {
   double min, max;
 };
 /// In the order of column_names(); the parameters in declare() use the same ranges.
-constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6}, {0, 1e6},
-                                           {0, 1e6},    {0, 1e6},    {0, 10},  {1e-6, 100}};
+constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6},
+                                           {0, 1e6},    {0, 1e6},    {0, 1e6},
+                                           {0, 10},     {1e-6, 100}, {-1, 1}};
 constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
 constexpr ClosureRange kTaperAngleRange{1, 89}; ///< degrees, as channel/taper angle
 
@@ -56,9 +57,36 @@ double cell_value(const std::string& cell, const std::string& column, ClosureRan
 
 const std::vector<std::string>& ClosureTable::column_names() {
   static const std::vector<std::string> names{
-      "wall_force_big", "wall_force_small", "mobility_big",    "mobility_small",
-      "diffusion_big",  "diffusion_small",  "pressure_factor", "earth_pressure"};
+      "wall_force_big",  "wall_force_small", "mobility_big",   "mobility_small",   "diffusion_big",
+      "diffusion_small", "pressure_factor",  "earth_pressure", "mobility_coupling"};
   return names;
+}
+
+double* closure_value(ClosureValues& v, const std::string& column) {
+  const auto& names = ClosureTable::column_names();
+  const auto it = std::find(names.begin(), names.end(), column);
+  return it == names.end() ? nullptr : &closure_field(v, static_cast<int>(it - names.begin()));
+}
+
+std::array<double, 2> ClosureValues::cross_mobilities(double h_big, double h_small) const {
+  const double r = pressure_ratio(), m = mobility_big * mobility_small;
+  if (mobility_coupling == 0 || m == 0) return {{0, 0}};
+  const double total = h_big + h_small;
+  if (!(total > 0)) return {{0, 0}};
+  return {{2 * mobility_coupling * std::sqrt(m / r) * h_small / total,
+           2 * mobility_coupling * std::sqrt(r * m) * h_big / total}};
+}
+
+std::array<double, 2> ClosureValues::push_for_free_drift(double c_big, double c_small, double h_big,
+                                                         double h_small) const {
+  const auto [m_bs, m_sb] = cross_mobilities(h_big, h_small);
+  const double det = mobility_big * mobility_small - m_bs * m_sb;
+  if (!(std::abs(det) > 0))
+    throw std::invalid_argument("the mobility matrix is singular (a layer is immobile, or "
+                                "|mobility coupling| = 1 at equal thicknesses): no push gives "
+                                "the free drift");
+  return {{(c_big * mobility_small - m_bs * c_small) / det,
+           (mobility_big * c_small - m_sb * c_big) / det}};
 }
 
 ClosureTable ClosureTable::read_csv(const std::string& path) {
@@ -195,6 +223,11 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "grains/density ratio it must give r = kappa_P rho_b/rho_s <= 1 (r > 1 is ill-posed).");
   r.add("earth pressure", v.earth_pressure, "-", kClosureRanges[7].min, kClosureRanges[7].max,
         "K: ratio of axial to vertical normal stress in the layers.");
+  r.add("mobility coupling", v.mobility_coupling, "-", kClosureRanges[8].min, kClosureRanges[8].max,
+        "chi: cross-coupling of the layers' mobilities. The big layer drifts by m_bs = 2 chi "
+        "sqrt(m_b m_s / r) h_s/(h_b + h_s) per unit force per mass on the small one, the small "
+        "by m_sb = 2 chi sqrt(r m_b m_s) h_b/(h_b + h_s) per force on the big one (Onsager-"
+        "symmetric; a gradient flow for |chi| <= 1). 0: independent layers. Needs r > 0.");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
   r.add("threshold small", threshold_small_rpm, "rpm", 0, 1000,
@@ -225,6 +258,11 @@ ClosureValues ClosureParameters::at_frequency(double rpm) const {
     throw std::invalid_argument("closures at " + std::to_string(rpm) +
                                 " rpm: mobilities, diffusivities and kappa_P must be >= 0 and "
                                 "K > 0 (check the closure table)");
+  if (v.mobility_coupling != 0 && !(v.pressure_ratio() > 0))
+    throw std::invalid_argument("closures/mobility coupling = " +
+                                format_number(v.mobility_coupling) + " at " + std::to_string(rpm) +
+                                " rpm needs r = kappa_P rho_b/rho_s > 0 (the coupling scales "
+                                "with 1/sqrt(r)); allowed with r = 0: only 0");
   if (rpm < threshold_big_rpm) v.mobility_big = v.diffusion_big = 0;
   if (rpm < threshold_small_rpm) v.mobility_small = v.diffusion_small = 0;
   return v;

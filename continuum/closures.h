@@ -6,6 +6,7 @@
 
 #include "coupling/base/parameter_registry.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,33 @@ struct ClosureValues {
   double diffusion_big = 0, diffusion_small = 0; ///< D_b, D_s: remixing [d_s sqrt(g d_s)]
   double pressure_factor = 1;                    ///< kappa_P: P = kappa_P rho_b g h_b [-]
   double earth_pressure = 1;                     ///< K [-]
+  /// chi in [-1, 1]: how strongly a force on one layer moves the other (the mobility matrix's
+  /// off-diagonal, relative to the largest a gradient flow allows) [-].
+  double mobility_coupling = 0;
   double density_ratio = 1; ///< rho_b / rho_s of the layers [-]: the mixture's, set by the case
   /// r = kappa_P rho_b / rho_s: the weight of the top layer felt by the bottom one.
   double pressure_ratio() const { return pressure_factor * density_ratio; }
+
+  /// The model's cross mobilities per unit mass at thicknesses h_b, h_s (what the periodic
+  /// calibration cell measures): {m_bs, m_sb}, the drift of the big layer per force per mass
+  /// on the small one and the other way round,
+  ///   m_bs = 2 chi sqrt(m_b m_s / r) h_s / (h_b + h_s),  m_sb = 2 chi sqrt(r m_b m_s) h_b / (h_b +
+  ///   h_s).
+  /// Onsager-symmetric (r h_b m_bs = h_s m_sb), and the matrix [[r h_b m_b, r h_b m_bs],
+  /// [h_s m_sb, h_s m_s]] stays positive semi-definite for every h when |chi| <= 1 (the
+  /// harmonic mean 2 h_b h_s / (h_b + h_s) never exceeds sqrt(h_b h_s)). Zero when a layer is
+  /// immobile.
+  std::array<double, 2> cross_mobilities(double h_big, double h_small) const;
+  /// The wall forces {f_b, f_s} that give the free drifts {c_b, c_s} with the model's mobility
+  /// matrix at thicknesses h_b, h_s: [[m_b, m_bs], [m_sb, m_s]] f = c. Throws
+  /// std::invalid_argument when the matrix is singular.
+  std::array<double, 2> push_for_free_drift(double c_big, double c_small, double h_big,
+                                            double h_small) const;
 };
+
+/// The field of `v` a closure-table column names (ClosureTable::column_names()); nullptr for
+/// another name.
+double* closure_value(ClosureValues& v, const std::string& column);
 
 /// Closures tabulated against N, and optionally the taper angle alpha (the contract with the
 /// coupling part; format in docs/continuum.md): a CSV file with a header row naming the

@@ -94,6 +94,15 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
     : length_(profile.length), c_(closures), fe_(1), dofs_(mesh_),
       upwind_width_(kUpwindWidth * closures.earth_pressure) {
   if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
+  // g_l = a_l H_o / (H_b + H_s) is the cross mobility over the own one (see cross_coupling).
+  const double m_b = closures.mobility_big, m_s = closures.mobility_small;
+  const double chi = closures.mobility_coupling, r = closures.pressure_ratio();
+  if (chi != 0 && m_b > 0 && m_s > 0) {
+    if (!(r > 0) || std::abs(chi) > 1)
+      throw std::invalid_argument("mobility coupling needs |chi| <= 1 and r > 0");
+    cross_scale_[big_layer] = 2 * chi * std::sqrt(m_s / (r * m_b));
+    cross_scale_[small_layer] = 2 * chi * std::sqrt(r * m_b / m_s);
+  }
   const std::vector<std::vector<double>> sizes{cell_sizes(profile, cells)};
   dealii::GridGenerator::subdivided_hyper_rectangle(mesh_, sizes, dealii::Point<1>(0.0),
                                                     dealii::Point<1>(length_));
@@ -102,7 +111,7 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
   y_.assign(n, 0.0);
   lumped_mass_.assign(n, 0.0);
   node_width_.assign(n, 0.0);
-  mu_.assign(n, 0.0);
+  for (auto& mu : mu_) mu.assign(n, 0.0);
   {
     std::vector<dealii::Point<1>> support(n);
     dealii::DoFTools::map_dofs_to_support_points(dealii::MappingQ1<1>(), dofs_, support);
@@ -152,6 +161,20 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
   jacobian_.reinit(sparsity_);
 }
 
+TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Layer l,
+                                                           const Edge& e) const {
+  const double a = cross_scale_[l];
+  if (a == 0) return {};
+  const Layer o = other(l);
+  const double own = 0.5 * (h[index(l, e.i)] + h[index(l, e.j)]);
+  const double oth = 0.5 * (h[index(o, e.i)] + h[index(o, e.j)]);
+  const double Hl = std::max(own, 0.0), Ho = std::max(oth, 0.0);
+  const double S = Hl + Ho + kLogFloor;
+  const double d_own = own > 0 ? -0.5 * a * Ho / (S * S) : 0;
+  const double d_oth = oth > 0 ? 0.5 * a * (Hl + kLogFloor) / (S * S) : 0;
+  return {a * Ho / S, {d_own, d_own, d_oth, d_oth}};
+}
+
 Vector TwoLayerModel::make_state(double big_thickness, double small_thickness) const {
   Vector h(2 * nodes());
   for (unsigned int i = 0; i < nodes(); ++i)
@@ -185,15 +208,27 @@ double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) 
   return c_.earth_pressure + (ew > 0 ? ew / (std::max(h[index(l, i)], 0.0) + kLogFloor) : 0);
 }
 
+void TwoLayerModel::potentials(const Vector& h) const {
+  // Once per node (each node has two edges), both layers (the coupling drives one by the other).
+  for (Layer l : {big_layer, small_layer})
+    for (unsigned int i = 0; i < nodes(); ++i) mu_[l][i] = potential(h, l, i);
+}
+
+double TwoLayerModel::driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l,
+                                         const Edge& e, double coupling) const {
+  const Layer o = other(l);
+  return mu[l][e.i] - mu[l][e.j] + coupling * (mu[o][e.i] - mu[o][e.j]);
+}
+
 void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
   dhdt.reinit(h.size());
+  potentials(h);
   for (Layer l : {big_layer, small_layer}) {
     const double m = mobility(l);
     if (m == 0) continue;
-    // Potentials once per node (each node has two edges).
-    for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
     for (const Edge& e : edges_) {
-      const UpwindWeights u = upwind(mu_[e.i] - mu_[e.j], upwind_width_);
+      const double xi = driving_difference(mu_, l, e, cross_coupling(h, l, e).g);
+      const UpwindWeights u = upwind(xi, upwind_width_);
       const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
       dhdt[index(l, e.j)] += flux / lumped_mass_[e.j];
@@ -204,34 +239,45 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
 void TwoLayerModel::add_source(double t, Vector& dhdt) const {
   if (!source_) return;
   for (Layer l : {big_layer, small_layer}) {
+    std::vector<double>& s = mu_[l]; // scratch
     double mean = 0;
     for (unsigned int i = 0; i < nodes(); ++i) {
-      mu_[i] = source_(l, y_[i], t);
-      mean += lumped_mass_[i] * mu_[i] / area_;
+      s[i] = source_(l, y_[i], t);
+      mean += lumped_mass_[i] * s[i] / area_;
     }
-    for (unsigned int i = 0; i < nodes(); ++i) dhdt[index(l, i)] += mu_[i] - mean;
+    for (unsigned int i = 0; i < nodes(); ++i) dhdt[index(l, i)] += s[i] - mean;
   }
 }
 
 void TwoLayerModel::assemble_jacobian(const Vector& h) {
   jacobian_ = 0;
   const double Kg = c_.earth_pressure;
+  potentials(h);
   for (Layer l : {big_layer, small_layer}) {
     const double m = mobility(l);
     if (m == 0) continue;
-    const Layer o = l == big_layer ? small_layer : big_layer;
-    const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio(); // d mu_l / d h_o
-    for (unsigned int i = 0; i < nodes(); ++i) mu_[i] = potential(h, l, i);
+    const Layer o = other(l);
+    // d mu_l / d h_o and d mu_o / d h_l: the head of the bottom layer holds r h_b.
+    const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio();
+    const double cross_o = l == big_layer ? Kg * c_.pressure_ratio() : Kg;
     for (const Edge& e : edges_) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
-      const UpwindWeights u = upwind(mu_[e.i] - mu_[e.j], upwind_width_);
+      const CrossCoupling g = cross_coupling(h, l, e);
+      const UpwindWeights u = upwind(driving_difference(mu_, l, e, g.g), upwind_width_);
       const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
       const double a = m * e.k;
-      // dF/du for u = h_l,i  h_l,j  h_o,i  h_o,j.
+      // d xi / du for u = h_l,i  h_l,j  h_o,i  h_o,j, xi = dmu_l + g dmu_o.
+      const double dmu_o = mu_[o][e.i] - mu_[o][e.j];
+      const double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross,
+                               -cross};
+      const double d_oth[4] = {cross_o, -cross_o, potential_slope(h, o, e.i),
+                               -potential_slope(h, o, e.j)};
       const unsigned int cols[4] = {index(l, e.i), index(l, e.j), index(o, e.i), index(o, e.j)};
-      const double dF[4] = {a * (up * potential_slope(h, l, e.i) + u.i),
-                            a * (-up * potential_slope(h, l, e.j) - u.j), a * up * cross,
-                            -a * up * cross};
+      double dxi[4];
+      for (int c = 0; c < 4; ++c) dxi[c] = d_own[c] + g.g * d_oth[c] + dmu_o * g.dg[c];
+      // Grouped as without the coupling, so that chi = 0 gives the uncoupled Jacobian bit for bit.
+      const double dF[4] = {a * (up * dxi[0] + u.i), a * (up * dxi[1] - u.j), a * up * dxi[2],
+                            a * up * dxi[3]};
       for (int c = 0; c < 4; ++c) {
         jacobian_.add(index(l, e.i), cols[c], -dF[c] / lumped_mass_[e.i]);
         jacobian_.add(index(l, e.j), cols[c], dF[c] / lumped_mass_[e.j]);

@@ -6,10 +6,14 @@
 //   M_i dh_i/dt = - sum_j F_ij,   F_ij = m k_ij [ (mu_i - mu_j)^+ h_i - (mu_i - mu_j)^- h_j ],
 // with k_ij = -int phi_i' phi_j' >= 0. This is conservative (F_ij = -F_ji), keeps h >= 0 (the
 // flux out of a node carries that node's thickness), is well balanced (constant mu gives zero
-// flux exactly) and dissipates the energy E below for any r in [0, 1].
+// flux exactly) and dissipates the energy E below for any r in [0, 1]. With the layers'
+// mobilities coupled (closures' chi != 0) each layer's flux is driven by xi = dmu_l + g dmu_o
+// and upwinded by it: still conservative, positive and well balanced; the energy's
+// dissipation is then checked (tests), not guaranteed edge by edge (docs/continuum.md).
 
 #include "continuum/closures.h"
 
+#include <array>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/grid/tria.h>
@@ -115,6 +119,20 @@ private:
     unsigned int i, j;
     double k; ///< -int phi_i' phi_j' dy
   };
+  /// The ratio g of layer l's cross mobility to its own on an edge, and its derivatives in
+  /// (h_l,i, h_l,j, h_o,i, h_o,j): g = a_l H_o / (H_b + H_s + e), H the edge's mean thickness
+  /// (the model's m_bs = 2 chi sqrt(m_b m_s/r) h_s/(h_b + h_s) over m_b, and so on). Layer l's
+  /// flux is upwinded by its total driving difference xi = dmu_l + g dmu_o, so that the flux
+  /// out of a node still carries that node's thickness (h >= 0 is kept with the coupling on).
+  struct CrossCoupling {
+    double g = 0;
+    double dg[4] = {0, 0, 0, 0};
+  };
+  CrossCoupling cross_coupling(const Vector& h, Layer l, const Edge& e) const;
+  void potentials(const Vector& h) const; ///< both layers' mu at the nodes, into mu_
+  double driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l, const Edge& e,
+                            double coupling) const;
+  static Layer other(Layer l) { return l == big_layer ? small_layer : big_layer; }
   double potential(const Vector& h, Layer l, unsigned int node) const;
   double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l
   double entropy_weight(Layer l) const; ///< D_l / m_l (0 for an immobile layer)
@@ -130,7 +148,10 @@ private:
   std::vector<double> push_coordinate_; ///< int_0^y g: the wall push's potential is -f_l times it
   double area_ = 0;                     ///< sum of the lumped masses: int W dy
   std::vector<Edge> edges_;
-  mutable std::vector<double> mu_; ///< scratch: one layer's potential at the nodes
+  mutable std::array<std::vector<double>, 2> mu_; ///< scratch: each layer's potential at the nodes
+  /// a_l of cross_coupling: 2 chi sqrt(m_s/(r m_b)) for the top layer, 2 chi sqrt(r m_b/m_s) for
+  /// the bottom one; 0 without coupling or with an immobile layer.
+  std::array<double, 2> cross_scale_{{0, 0}};
   Source source_;
   double upwind_width_; ///< |xi| below which the upwind switch is smoothed
   dealii::SparsityPattern sparsity_;

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/calibration/closure_fit.h"
 
+#include "continuum/closures.h"
 #include "coupling/base/least_squares.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 
 namespace ratchet {
@@ -73,7 +76,7 @@ DriftFit fit_drift(const std::vector<CalibrationPoint>& points,
 
 FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
                                const std::vector<PointMeasurement>& measured,
-                               double big_weight_per_area, double target_relative_error) {
+                               const CellLayers& cell, double target_relative_error) {
   if (points.size() != measured.size() || points.size() < 3)
     throw std::invalid_argument("calibration at " + std::to_string(rpm) +
                                 " rpm: fewer than three runs to fit");
@@ -108,9 +111,9 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   auto estimate = [&](const std::function<double(const std::vector<double>&)>& g) {
     return Estimate{g(theta), propagated_error(g, theta, cov), c.runs};
   };
-  c.wall_force_big = estimate([](const std::vector<double>& t) { return t[0] / t[1]; });
-  c.wall_force_small = estimate([](const std::vector<double>& t) { return t[3] / t[5]; });
-  // M f = c with M = [[m_bb, m_bs], [m_sb, m_ss]] (Cramer's rule).
+  c.diagonal_push_big = estimate([](const std::vector<double>& t) { return t[0] / t[1]; });
+  c.diagonal_push_small = estimate([](const std::vector<double>& t) { return t[3] / t[5]; });
+  // M f = c with the measured M = [[m_bb, m_bs], [m_sb, m_ss]] (Cramer's rule).
   c.matrix_push_big = estimate([](const std::vector<double>& t) {
     return (t[0] * t[5] - t[2] * t[3]) / (t[1] * t[5] - t[2] * t[4]);
   });
@@ -135,18 +138,53 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   if (!unforced)
     throw std::invalid_argument("calibration at " + std::to_string(rpm) +
                                 " rpm: no run without an imposed force");
-  c.pressure_factor = Estimate{c.pressure.value / big_weight_per_area,
-                               c.pressure.error / big_weight_per_area, c.pressure.blocks};
+  const double weight = cell.big_weight_per_area();
+  c.pressure_factor =
+      Estimate{c.pressure.value / weight, c.pressure.error / weight, c.pressure.blocks};
+
+  // The model's matrix: chi from m_bs m_sb = chi^2 m_b m_s 4 h_b h_s / (h_b + h_s)^2 (no
+  // symmetric coupling when the measured cross terms differ in sign), with r as the table
+  // holds it (kappa_P at most the limit r <= 1). kappa_P's error is not propagated into the
+  // push (a few per cent against the drifts' tens).
+  const double hb = cell.big_thickness, hs = cell.small_thickness;
+  c.big_thickness = hb, c.small_thickness = hs;
+  const double r = std::min(c.pressure_factor.value * cell.density_ratio, 1.0);
+  const double shape = (hb + hs) / (2 * std::sqrt(hb * hs));
+  auto chi_of = [shape](const std::vector<double>& t) {
+    const double product = t[2] * t[4];
+    if (!(product > 0) || !(t[1] > 0) || !(t[5] > 0)) return 0.0;
+    return (t[2] > 0 ? 1 : -1) * std::sqrt(product / (t[1] * t[5])) * shape;
+  };
+  c.mobility_coupling = estimate(chi_of);
+  auto model_push = [&, r](const std::vector<double>& t, int layer) {
+    continuum::ClosureValues v;
+    v.mobility_big = t[1], v.mobility_small = t[5];
+    v.mobility_coupling = std::clamp(chi_of(t), -1.0, 1.0);
+    v.pressure_factor = r, v.density_ratio = 1;
+    try {
+      return v.push_for_free_drift(t[0], t[3], hb, hs)[static_cast<std::size_t>(layer)];
+    } catch (const std::invalid_argument&) {
+      return std::numeric_limits<double>::quiet_NaN(); // a layer that does not move
+    }
+  };
+  c.wall_force_big = estimate([&](const std::vector<double>& t) { return model_push(t, 0); });
+  c.wall_force_small = estimate([&](const std::vector<double>& t) { return model_push(t, 1); });
+  c.reciprocity =
+      estimate([&, r](const std::vector<double>& t) { return r * hb * t[2] / (hs * t[4]); });
 
   const std::pair<const char*, const Estimate*> tabulated[] = {
-      {"wall_force_big", &c.wall_force_big},   {"wall_force_small", &c.wall_force_small},
-      {"mobility_big", &c.mobility_big},       {"mobility_small", &c.mobility_small},
-      {"diffusion_big", &c.diffusion_big},     {"diffusion_small", &c.diffusion_small},
-      {"pressure_factor", &c.pressure_factor}, {"earth_pressure", &c.earth_pressure}};
+      {"wall_force_big", &c.wall_force_big},      {"wall_force_small", &c.wall_force_small},
+      {"mobility_big", &c.mobility_big},          {"mobility_small", &c.mobility_small},
+      {"diffusion_big", &c.diffusion_big},        {"diffusion_small", &c.diffusion_small},
+      {"pressure_factor", &c.pressure_factor},    {"earth_pressure", &c.earth_pressure},
+      {"mobility_coupling", &c.mobility_coupling}};
   c.worst_relative_error = 0;
   for (const auto& [name, e] : tabulated) {
     if (e == &c.earth_pressure && std::isnan(e->value)) continue; // not measured: not tabulated
-    const double r = std::isfinite(e->relative_error()) ? e->relative_error() : INFINITY;
+    // chi is bounded by 1: its error relative to that range (a relative one would never be
+    // met by uncoupled layers, chi ~ 0).
+    const double relative = e == &c.mobility_coupling ? e->error : e->relative_error();
+    const double r = std::isfinite(relative) ? relative : INFINITY;
     if (r >= c.worst_relative_error || c.worst_closure.empty())
       c.worst_relative_error = r, c.worst_closure = name;
   }

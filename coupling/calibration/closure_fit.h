@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The closures of one frequency from its calibration runs. In the periodic cell the layers are
-// uniform, so the continuum model's drift is u_l = m_l (f_l + F_l) for an imposed force F_l.
+// uniform, so the continuum model's drift is u = M (f + F) for imposed forces F per unit mass.
 // The drifts of all runs are fitted, per layer, by weighted least squares as
 //   u_b = c_b + m_bb F_b + m_bs F_s,   u_s = c_s + m_sb F_b + m_ss F_s,
-// which gives the mobilities m_l = m_ll, the cross-coupling m_bs, m_sb, the wall force
-// f_l = c_l / m_ll (the push that reproduces the free drift with the diagonal mobility the
-// continuum uses), the push with the full mobility matrix M^-1 c (the imposed forces -M^-1 c
-// stop both layers) and a linearity measure (reduced chi^2). Remixing
-// D_l, the interfacial pressure and K come from the unforced run; kappa_P = P / (rho_b g h_b).
+// which gives the mobilities m_l = m_ll, the cross-coupling m_bs, m_sb and a linearity
+// measure (reduced chi^2). The model's matrix is Onsager-symmetric with one coupling chi
+// (continuum::ClosureValues::cross_mobilities); chi is fitted from the product m_bs m_sb,
+// which that symmetry leaves free, and the wall forces are the push f = M_model^-1 c that
+// gives the measured free drift with the model's matrix. The reciprocity ratio
+// r h_b m_bs / (h_s m_sb), 1 for an Onsager-symmetric bed, checks the model's form. Also
+// given: the push with the measured matrix M^-1 c and with the diagonal alone c_l / m_ll.
+// Remixing D_l, the interfacial pressure and K come from the unforced run;
+// kappa_P = P / (rho_b g h_b).
 
 #include "coupling/base/block_average.h"
 #include "coupling/calibration/calibration_point.h"
@@ -20,8 +24,13 @@ namespace ratchet {
 
 struct FrequencyClosures {
   double rpm = 0;
-  Estimate wall_force_big, wall_force_small; ///< f_l = c_l / m_ll [g]
-  Estimate mobility_big, mobility_small;     ///< m_ll [sqrt(d_s/g)]
+  /// f = M_model^-1 c: the push that gives the free drift with the model's matrix [g].
+  Estimate wall_force_big, wall_force_small;
+  Estimate mobility_coupling; ///< chi [-]
+  /// r h_b m_bs / (h_s m_sb): 1 where the measured matrix has the model's symmetry [-].
+  Estimate reciprocity;
+  Estimate diagonal_push_big, diagonal_push_small; ///< c_l / m_ll [g]
+  Estimate mobility_big, mobility_small;           ///< m_ll [sqrt(d_s/g)]
   /// m_bs: drift of the big layer per force on the small one; m_sb the other way round.
   Estimate cross_big_small, cross_small_big;
   /// The push with the full mobility matrix, M^-1 c (-M^-1 c stops both layers) [g].
@@ -37,6 +46,9 @@ struct FrequencyClosures {
   /// not measure it) [-].
   Estimate earth_pressure, earth_pressure_small, earth_pressure_big;
   double linearity_big = 0, linearity_small = 0; ///< reduced chi^2 of the drift fits
+  /// The cell's h_b, h_s, at which chi and the push hold (the model's cross mobilities depend
+  /// on the thicknesses) [d_s].
+  double big_thickness = 0, small_thickness = 0;
   int runs = 0;
   double window_cycles = 0; ///< averaging window of each run
   /// The closure with the largest relative error among those the table holds, and its error.
@@ -45,11 +57,18 @@ struct FrequencyClosures {
   bool converged = false; ///< every tabulated closure within the target relative error
 };
 
-/// `big_weight_per_area`: rho_b g h_b of the cell, the weight of its big grains over its base
-/// area [rho_s g d_s]. Throws std::invalid_argument when the runs do not determine the fit (fewer
-/// than three force settings, errors that are not positive).
+/// The layers of the calibration cell: solid-equivalent thicknesses (grain volume over base
+/// area) [d_s] and rho_b / rho_s.
+struct CellLayers {
+  double big_thickness = 1, small_thickness = 1, density_ratio = 1;
+  /// rho_b g h_b, the weight of the big grains over the base area [rho_s g d_s].
+  double big_weight_per_area() const { return density_ratio * big_thickness; }
+};
+
+/// Throws std::invalid_argument when the runs do not determine the fit (fewer than three force
+/// settings, errors that are not positive).
 FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
                                const std::vector<PointMeasurement>& measured,
-                               double big_weight_per_area, double target_relative_error);
+                               const CellLayers& cell, double target_relative_error);
 
 } // namespace ratchet

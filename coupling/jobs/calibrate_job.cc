@@ -82,18 +82,23 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   const dem::ChannelGeometry geometry = scene_.prepare();
   calibration_.check();
   scene_values_ = definition_values(definition());
-  // The cell's big grains over its base area: the weight rho_b g h_b that kappa_P divides.
+  // The cell's layers: grain volume over base area (rho_b g h_b is the weight kappa_P divides;
+  // h_b and h_s set the model's cross mobilities).
   const auto& grains = scene_.experiment.grains;
   const double cell_area =
       geometry.area(0, geometry.length()) * calibration_.sections / geometry.sections();
   const double cell_big =
       std::lround(double(grains.big_count) * calibration_.sections / geometry.sections());
-  if (cell_big < 1 ||
-      std::lround(double(grains.small_count) * calibration_.sections / geometry.sections()) < 1)
+  const double cell_small =
+      std::lround(double(grains.small_count) * calibration_.sections / geometry.sections());
+  if (cell_big < 1 || cell_small < 1)
     throw ParameterError("calibration/sections = " + std::to_string(calibration_.sections) +
                          ": the periodic cell would hold no small or no big grains (scaled from "
                          "grains/small count and grains/big count; allowed: a cell with both)");
-  big_weight_per_area_ = cell_big * grains.mass(dem::big) / cell_area;
+  const double density[2] = {1, grains.density_ratio}; // species order small, big
+  cell_.big_thickness = cell_big * grains.mass(dem::big) / density[dem::big] / cell_area;
+  cell_.small_thickness = cell_small * grains.mass(dem::small) / density[dem::small] / cell_area;
+  cell_.density_ratio = grains.density_ratio;
   // The short runs' case checked now at the end frequencies and the largest force (the rest
   // differ only in N and F), so that a bad combination fails before the first run.
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
@@ -325,8 +330,8 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
       if (f.done) continue;
       std::vector<PointMeasurement> measured;
       for (const auto& r : f.runs) measured.push_back(r.measured);
-      f.closures = fit_closures(f.rpm, f.points, measured, big_weight_per_area_,
-                                calibration_.target_relative_error);
+      f.closures =
+          fit_closures(f.rpm, f.points, measured, cell_, calibration_.target_relative_error);
       const bool capped = f.window >= calibration_.max_window_cycles - 1e-9;
       if (talk)
         std::printf("[calibrate] N = %g rpm, window %g cycles: m_b = %.4g +- %.2g, m_s = %.4g "

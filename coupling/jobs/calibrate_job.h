@@ -54,7 +54,7 @@ private:
   DemCase scene_;
   CalibrationParameters calibration_;
   ParameterValues scene_values_;
-  double big_weight_per_area_ = 0; ///< rho_b g h_b of the cell
+  CellLayers cell_; ///< the periodic cell's layer thicknesses
 };
 
 } // namespace ratchet

@@ -43,10 +43,14 @@ std::vector<Column> closure_columns() {
   estimate("diffusion_big", &FrequencyClosures::diffusion_big);
   estimate("diffusion_small", &FrequencyClosures::diffusion_small);
   estimate("pressure_factor", &FrequencyClosures::pressure_factor);
+  estimate("mobility_coupling", &FrequencyClosures::mobility_coupling);
   estimate("cross_big_small", &FrequencyClosures::cross_big_small);
   estimate("cross_small_big", &FrequencyClosures::cross_small_big);
+  estimate("reciprocity", &FrequencyClosures::reciprocity);
   estimate("matrix_push_big", &FrequencyClosures::matrix_push_big);
   estimate("matrix_push_small", &FrequencyClosures::matrix_push_small);
+  estimate("diagonal_push_big", &FrequencyClosures::diagonal_push_big);
+  estimate("diagonal_push_small", &FrequencyClosures::diagonal_push_small);
   estimate("earth_pressure", &FrequencyClosures::earth_pressure);
   estimate("earth_pressure_small", &FrequencyClosures::earth_pressure_small);
   estimate("earth_pressure_big", &FrequencyClosures::earth_pressure_big);
@@ -57,6 +61,9 @@ std::vector<Column> closure_columns() {
   estimate("pressure", &FrequencyClosures::pressure);
   c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
   c.push_back({"linearity_small", [](const FrequencyClosures& f) { return f.linearity_small; }});
+  c.push_back({"cell_big_thickness", [](const FrequencyClosures& f) { return f.big_thickness; }});
+  c.push_back(
+      {"cell_small_thickness", [](const FrequencyClosures& f) { return f.small_thickness; }});
   c.push_back({"runs", [](const FrequencyClosures& f) { return double(f.runs); }});
   c.push_back({"window_cycles", [](const FrequencyClosures& f) { return f.window_cycles; }});
   c.push_back(
@@ -86,14 +93,14 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
     return std::isfinite(f.earth_pressure.value);
   });
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
-       "diffusion_small,pressure_factor"
+       "diffusion_small,pressure_factor,mobility_coupling"
     << (with_k ? ",earth_pressure" : "") << "\n";
   for (const auto& f : r.closures) {
     std::vector<std::pair<const char*, const Estimate*>> closures = {
-        {"wall_force_big", &f.wall_force_big},  {"wall_force_small", &f.wall_force_small},
-        {"mobility_big", &f.mobility_big},      {"mobility_small", &f.mobility_small},
-        {"diffusion_big", &f.diffusion_big},    {"diffusion_small", &f.diffusion_small},
-        {"pressure_factor", &f.pressure_factor}};
+        {"wall_force_big", &f.wall_force_big},   {"wall_force_small", &f.wall_force_small},
+        {"mobility_big", &f.mobility_big},       {"mobility_small", &f.mobility_small},
+        {"diffusion_big", &f.diffusion_big},     {"diffusion_small", &f.diffusion_small},
+        {"pressure_factor", &f.pressure_factor}, {"mobility_coupling", &f.mobility_coupling}};
     if (with_k) closures.push_back({"earth_pressure", &f.earth_pressure});
     s << csv_number(f.rpm);
     for (const auto& [name, e] : closures) {
@@ -102,7 +109,15 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
                                  " is undefined (see runs.csv)");
       double v = e->value;
       const std::string n = name;
-      if (n.rfind("wall_force", 0) != 0 && v < 0) {
+      if (n == "mobility_coupling" && std::abs(v) > 1) {
+        if (std::abs(v) - 2 * e->error > 1)
+          warnings.push_back("mobility_coupling = " + csv_number(v) + " +- " +
+                             csv_number(e->error) + " at " + csv_number(f.rpm) +
+                             " rpm lies beyond the gradient-flow limit |chi| <= 1; written as " +
+                             "the limit");
+        v = std::clamp(v, -1.0, 1.0);
+      }
+      if (n.rfind("wall_force", 0) != 0 && n != "mobility_coupling" && v < 0) {
         if (v + 2 * e->error < 0)
           warnings.push_back(n + " = " + csv_number(v) + " +- " + csv_number(e->error) + " at " +
                              csv_number(f.rpm) + " rpm is negative beyond its noise; written as 0");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/prediction/prediction.h"
 
+#include "continuum/closures.h"
 #include "coupling/base/input_file.h"
 #include "coupling/continuum_run.h"
 
@@ -103,23 +104,46 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
       e.values[r][c] = v;
     }
   }
-  // The free drifts' errors, when the calibration has them: resample then draws (c_l, m_ll),
-  // nearly independent, instead of the anti-correlated (f_l, m_ll).
-  for (const char* layer : {"big", "small"}) {
-    const std::string name = std::string("free_drift_") + layer;
-    const auto it = std::find(all.columns.begin(), all.columns.end(), name + "_error");
-    const bool pair =
-        std::count(table.columns.begin(), table.columns.end(), std::string("wall_force_") + layer) +
-            std::count(table.columns.begin(), table.columns.end(),
-                       std::string("mobility_") + layer) ==
-        2;
-    if (it == all.columns.end() || !pair) continue;
-    const auto k = static_cast<std::size_t>(it - all.columns.begin());
+  // The free drifts' errors, when the calibration has them and the table both layers' push
+  // and mobility: resample then draws (c_l, m_ll), nearly independent, instead of the
+  // anti-correlated (f_l, m_ll). With them the cell's thicknesses (values, not errors), at
+  // which the push f = M^-1 c of a coupled table holds.
+  const auto has = [](const std::vector<std::string>& columns, const std::string& name) {
+    return std::find(columns.begin(), columns.end(), name) != columns.end();
+  };
+  bool pairs = true;
+  for (const char* layer : {"big", "small"})
+    pairs = pairs && has(all.columns, std::string("free_drift_") + layer + "_error") &&
+            has(table.columns, std::string("wall_force_") + layer) &&
+            has(table.columns, std::string("mobility_") + layer);
+  if (!pairs) return e;
+  const std::pair<const char*, const char*> extra[] = {
+      {"free_drift_big", "free_drift_big_error"},
+      {"free_drift_small", "free_drift_small_error"},
+      {"cell_big_thickness", "cell_big_thickness"},
+      {"cell_small_thickness", "cell_small_thickness"}};
+  for (const auto& [name, source] : extra) {
+    if (!has(all.columns, source)) continue; // thicknesses: only needed with a coupling
+    const auto k = static_cast<std::size_t>(
+        std::find(all.columns.begin(), all.columns.end(), source) - all.columns.begin());
     e.columns.push_back(name);
     for (std::size_t r = 0; r < table.rpm.size(); ++r) e.values[r].push_back(all.values[r][k]);
   }
   return e;
 }
+
+namespace {
+
+/// The closures of one row of a table (columns it lacks keep ClosureValues' defaults).
+continuum::ClosureValues row_values(const ClosureRows& t, std::size_t r, double density_ratio) {
+  continuum::ClosureValues v;
+  v.density_ratio = density_ratio;
+  for (std::size_t c = 0; c < t.columns.size(); ++c)
+    if (double* field = continuum::closure_value(v, t.columns[c])) *field = t.values[r][c];
+  return v;
+}
+
+} // namespace
 
 ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
                      unsigned long long seed) {
@@ -138,18 +162,42 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double
       if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
       // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
       if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);
+      if (name == "mobility_coupling") v = std::clamp(v, -1.0, 1.0);
     }
-    // With the free drifts' errors: f_l = c_l / m_ll from the drawn c_l and m_ll (the drawn
-    // f_l above is replaced); a layer drawn immobile keeps the nominal push (it does not move).
-    for (const char* layer : {"big", "small"}) {
-      const int e = column(errors, std::string("free_drift_") + layer);
-      const int f = column(t, std::string("wall_force_") + layer);
-      const int m = column(t, std::string("mobility_") + layer);
-      if (e < 0 || f < 0 || m < 0) continue;
-      const double c = table.values[r][f] * table.values[r][m] + errors.values[r][e] * z(rng);
-      const double mobility = t.values[r][m];
-      t.values[r][f] = mobility > 0 ? std::clamp(c / mobility, -100.0, 100.0) : table.values[r][f];
+    // With the free drifts' errors: f = M^-1 c from the drawn c and the drawn mobility matrix
+    // (m_b, m_s, chi; the drawn f above is replaced), c being the nominal table's own free
+    // drift M f. A layer drawn immobile is not coupled: it keeps the nominal push (it does not
+    // move), the other gets c_l / m_ll.
+    const int ec[2] = {column(errors, "free_drift_big"), column(errors, "free_drift_small")};
+    const int f[2] = {column(t, "wall_force_big"), column(t, "wall_force_small")};
+    if (ec[0] < 0 || ec[1] < 0 || f[0] < 0 || f[1] < 0) continue;
+    const int hb = column(errors, "cell_big_thickness"),
+              hs = column(errors, "cell_small_thickness");
+    const double h[2] = {hb < 0 ? 1.0 : errors.values[r][hb], hs < 0 ? 1.0 : errors.values[r][hs]};
+    continuum::ClosureValues nominal = row_values(table, r, density_ratio);
+    continuum::ClosureValues drawn = row_values(t, r, density_ratio);
+    if ((hb < 0 || hs < 0) && (nominal.mobility_coupling != 0))
+      throw std::invalid_argument("a coupled closure table needs cell_big_thickness and "
+                                  "cell_small_thickness in its calibration.csv to be resampled");
+    const auto cross = nominal.cross_mobilities(h[0], h[1]);
+    const double c[2] = {nominal.mobility_big * nominal.wall_force_big +
+                             cross[0] * nominal.wall_force_small + errors.values[r][ec[0]] * z(rng),
+                         cross[1] * nominal.wall_force_big +
+                             nominal.mobility_small * nominal.wall_force_small +
+                             errors.values[r][ec[1]] * z(rng)};
+    double push[2] = {table.values[r][f[0]], table.values[r][f[1]]};
+    const double m[2] = {drawn.mobility_big, drawn.mobility_small};
+    if (m[0] > 0 && m[1] > 0) {
+      try {
+        const auto p = drawn.push_for_free_drift(c[0], c[1], h[0], h[1]);
+        push[0] = p[0], push[1] = p[1];
+      } catch (const std::invalid_argument&) {
+      } // |chi| = 1 at equal thicknesses: no unique push; the nominal one stays
+    } else {
+      for (int l = 0; l < 2; ++l)
+        if (m[l] > 0) push[l] = c[l] / m[l];
     }
+    for (int l = 0; l < 2; ++l) t.values[r][f[l]] = std::clamp(push[l], -100.0, 100.0);
   }
   return t;
 }

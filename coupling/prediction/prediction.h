@@ -47,15 +47,18 @@ struct ClosureRows {
 /// std::invalid_argument naming the file.
 ClosureRows read_closure_rows(const std::string& path);
 /// The standard error of each closure of `table` at each of its frequencies, from the
-/// `<name>_error` columns of calibration.csv (the same frequencies), followed by the free
-/// drifts' errors (columns free_drift_big, free_drift_small) where it has them. Throws
+/// `<name>_error` columns of calibration.csv (the same frequencies), followed, where it has
+/// them and the table has both layers' push and mobility, by the free drifts' errors (columns
+/// free_drift_big, free_drift_small) and the calibration cell's layer thicknesses (values:
+/// cell_big_thickness, cell_small_thickness). Throws
 /// std::invalid_argument naming the file and what does not match.
 ClosureRows read_closure_errors(const std::string& path, const ClosureRows& table);
 /// One resample: each value plus its error times a standard normal draw, kept physical:
 /// mobilities, remixing >= 0, and kappa_P in [0, rho_s/rho_b] (the model's limit r <= 1, as
-/// the calibration writes the table). When `errors`
-/// holds free_drift_<layer> (from calibration.csv), the push is drawn as c_l / m_ll from the
-/// nearly independent free drift c_l and mobility m_ll.
+/// the calibration writes the table), |mobility_coupling| <= 1. When `errors` holds the free
+/// drifts (from calibration.csv), the push is f = M^-1 c from the drawn free drifts c and the
+/// drawn mobility matrix M (m_b, m_s and chi at the cell's thicknesses), nearly independent
+/// draws, as the calibration derives it.
 ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
                      unsigned long long seed);
 std::string closure_rows_csv(const ClosureRows& t);

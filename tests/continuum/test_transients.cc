@@ -62,7 +62,11 @@ TEST(ContinuumTransient, BarenblattProfileWithDriftConverges) {
 }
 
 // About flat layers with f = 0 the model linearises to dh/dt = d/dy (DD dh/dy) with
-//   DD = [[m_b Kg h_b + D_b, m_b Kg h_b], [r m_s Kg h_s, m_s Kg h_s + D_s]].
+//   DD = [[m_b Kg h_b + D_b, m_b Kg h_b], [r m_s Kg h_s, m_s Kg h_s + D_s]]
+// for independent layers; with the mobilities coupled (chi, cross mobilities m_bs and m_sb of
+// ClosureValues::cross_mobilities) the flux of layer l is -h_l (m_ll mu_l' + m_lo mu_o'), so
+// DD = H M A with H = diag(h_b, h_s), M = [[m_b, m_bs], [m_sb, m_s]] and A = d mu / d h =
+// [[Kg + D_b/(m_b h_b), Kg], [r Kg, Kg + D_s/(m_s h_s)]].
 // On a uniform mesh the lumped-Q1 Neumann Laplacian has cos(k pi y_i / L) as exact
 // eigenvectors with eigenvalue mu_k = (2/dy^2)(1 - cos(k pi dy / L)), so the discrete mode
 // along an eigenvector v of DD decays as exp(-lambda mu_k t): anything else is the time
@@ -72,52 +76,63 @@ TEST(ContinuumTransient, BarenblattProfileWithDriftConverges) {
 // With eps = 1e-4 and rtol = 1e-10 the rate must match within 10 (rtol/eps + eps) = 1e-3.
 TEST(ContinuumTransient, CosineModesDecayAtTheEigenvaluesOfTheLinearisedSystem) {
   const double L = 10, hb = 0.4, hs = 0.6, r = 0.5, eps = 1e-4, rtol = 1e-10;
-  ClosureValues c;
-  c.mobility_big = 1.0, c.mobility_small = 0.5, c.diffusion_big = 0.01, c.diffusion_small = 0.02;
-  c.pressure_factor = r, c.density_ratio = 1, c.earth_pressure = 1;
-  const double a11 = c.mobility_big * hb + c.diffusion_big, a12 = c.mobility_big * hb;
-  const double a21 = r * c.mobility_small * hs, a22 = c.mobility_small * hs + c.diffusion_small;
-  const double tr = a11 + a22, det = a11 * a22 - a12 * a21;
-  const unsigned int cells = 20;
-  const double dy = L / cells;
-  for (int k : {1, 3}) {
-    const double mu = 2 / (dy * dy) * (1 - std::cos(k * kPi * dy / L));
-    for (double sign : {-1.0, 1.0}) {
-      const double lambda = 0.5 * (tr + sign * std::sqrt(tr * tr - 4 * det));
-      // Right eigenvector v (DD v = lambda v) and left eigenvector w (w DD = lambda w), w.v = 1.
-      double v[2] = {a12, lambda - a11}, w[2] = {a21, lambda - a11};
-      const double wv = w[0] * v[0] + w[1] * v[1];
-      w[0] /= wv, w[1] /= wv;
-      TwoLayerModel model(L, cells, c);
-      Vector h(2 * model.nodes());
-      auto mode = [&](unsigned int i) { return std::cos(k * kPi * model.node_positions()[i] / L); };
-      for (unsigned int i = 0; i < model.nodes(); ++i) {
-        h[model.index(big_layer, i)] = hb + eps * v[0] * mode(i);
-        h[model.index(small_layer, i)] = hs + eps * v[1] * mode(i);
-      }
-      auto amplitude = [&](const Vector& y) {
-        double a = 0, n = 0;
+  for (double chi : {0.0, 0.7}) {
+    ClosureValues c;
+    c.mobility_big = 1.0, c.mobility_small = 0.5, c.diffusion_big = 0.01, c.diffusion_small = 0.02;
+    c.pressure_factor = r, c.density_ratio = 1, c.earth_pressure = 1, c.mobility_coupling = chi;
+    const auto [m_bs, m_sb] = c.cross_mobilities(hb, hs);
+    const double M[2][2] = {{c.mobility_big, m_bs}, {m_sb, c.mobility_small}};
+    const double A[2][2] = {{1 + c.diffusion_big / (c.mobility_big * hb), 1},
+                            {r, 1 + c.diffusion_small / (c.mobility_small * hs)}};
+    const double H[2] = {hb, hs};
+    double DD[2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) DD[i][j] = H[i] * (M[i][0] * A[0][j] + M[i][1] * A[1][j]);
+    const double a11 = DD[0][0], a12 = DD[0][1], a21 = DD[1][0], a22 = DD[1][1];
+    const double tr = a11 + a22, det = a11 * a22 - a12 * a21;
+    const unsigned int cells = 20;
+    const double dy = L / cells;
+    for (int k : {1, 3}) {
+      const double mu = 2 / (dy * dy) * (1 - std::cos(k * kPi * dy / L));
+      for (double sign : {-1.0, 1.0}) {
+        const double lambda = 0.5 * (tr + sign * std::sqrt(tr * tr - 4 * det));
+        // Right eigenvector v (DD v = lambda v) and left eigenvector w (w DD = lambda w), w.v = 1.
+        double v[2] = {a12, lambda - a11}, w[2] = {a21, lambda - a11};
+        const double wv = w[0] * v[0] + w[1] * v[1];
+        w[0] /= wv, w[1] /= wv;
+        TwoLayerModel model(L, cells, c);
+        Vector h(2 * model.nodes());
+        auto mode = [&](unsigned int i) {
+          return std::cos(k * kPi * model.node_positions()[i] / L);
+        };
         for (unsigned int i = 0; i < model.nodes(); ++i) {
-          const double M = model.node_areas()[i];
-          a += M * mode(i) *
-               (w[0] * (y[model.index(big_layer, i)] - hb) +
-                w[1] * (y[model.index(small_layer, i)] - hs));
-          n += M * mode(i) * mode(i);
+          h[model.index(big_layer, i)] = hb + eps * v[0] * mode(i);
+          h[model.index(small_layer, i)] = hs + eps * v[1] * mode(i);
         }
-        return a / n;
-      };
-      const double a0 = amplitude(h), rate = lambda * mu;
-      TimeParameters time;
-      time.end_time = 1.0 / rate, time.output_interval = time.end_time / 4;
-      time.initial_step = 1e-4 * time.end_time;
-      time.relative_tolerance = rtol, time.absolute_tolerance = rtol * 1e-3;
-      const auto report = integrate(model, h, time);
-      const double measured = -std::log(amplitude(h) / a0) / time.end_time;
-      std::printf(
-          "k = %d, lambda = %.4f: rate %.8e, expected %.8e, relative error %.2e (%ld steps)\n", k,
-          lambda, measured, rate, measured / rate - 1, report.steps);
-      EXPECT_NEAR(measured / rate, 1.0, 10 * (rtol / eps + eps));
-      expect_invariants(report, model, h, rtol);
+        auto amplitude = [&](const Vector& y) {
+          double a = 0, n = 0;
+          for (unsigned int i = 0; i < model.nodes(); ++i) {
+            const double M = model.node_areas()[i];
+            a += M * mode(i) *
+                 (w[0] * (y[model.index(big_layer, i)] - hb) +
+                  w[1] * (y[model.index(small_layer, i)] - hs));
+            n += M * mode(i) * mode(i);
+          }
+          return a / n;
+        };
+        const double a0 = amplitude(h), rate = lambda * mu;
+        TimeParameters time;
+        time.end_time = 1.0 / rate, time.output_interval = time.end_time / 4;
+        time.initial_step = 1e-4 * time.end_time;
+        time.relative_tolerance = rtol, time.absolute_tolerance = rtol * 1e-3;
+        const auto report = integrate(model, h, time);
+        const double measured = -std::log(amplitude(h) / a0) / time.end_time;
+        std::printf("chi = %.1f, k = %d, lambda = %.4f: rate %.8e, expected %.8e, relative error "
+                    "%.2e (%ld steps)\n",
+                    chi, k, lambda, measured, rate, measured / rate - 1, report.steps);
+        EXPECT_NEAR(measured / rate, 1.0, 10 * (rtol / eps + eps)) << "chi = " << chi;
+        expect_invariants(report, model, h, rtol);
+      }
     }
   }
 }

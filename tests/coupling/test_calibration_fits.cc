@@ -3,6 +3,7 @@
 // rates of a random walk (drift and remixing), weighted least squares against its closed
 // form, and the closure fit as a round trip (drifts made from known mobilities and forces, plus
 // noise of known size, give them back within their stated errors).
+#include "continuum/closures.h"
 #include "coupling/base/block_average.h"
 #include "coupling/base/least_squares.h"
 #include "coupling/calibration/closure_fit.h"
@@ -133,31 +134,41 @@ TEST(CalibrationFit, RecoversKnownMobilitiesForcesAndCrossCouplingWithinTheirErr
   // must be small, and over many repetitions their RMS near one: the stated errors are right.
   // Tolerances: 4 sigma on each single fit (1 in 16,000 per check), RMS z over 200 fits within
   // [0.8, 1.2] (its sampling scatter is about 1/sqrt(400) = 0.05).
-  const double m[2][2] = {{0.45, 0.12}, {0.08, 0.30}}, f[2] = {0.06, 0.045};
+  // The bed: the model's Onsager-symmetric matrix with chi = 0.5 at h_b = 0.7/0.95 (so that
+  // the pressure 0.7 gives kappa_P = 0.95 = r) and h_s = 1.1.
+  const CellLayers cell{0.7 / 0.95, 1.1, 1.0};
+  continuum::ClosureValues model;
+  model.mobility_big = 0.45, model.mobility_small = 0.30, model.mobility_coupling = 0.5;
+  model.pressure_factor = 0.95;
+  const auto cross = model.cross_mobilities(cell.big_thickness, cell.small_thickness);
+  const double m[2][2] = {{0.45, cross[0]}, {cross[1], 0.30}}, f[2] = {0.06, 0.045};
   const auto points = design_points(105, {0.05, 0.1});
   ASSERT_EQ(points.size(), 9u);
   std::mt19937_64 rng(7);
-  double z2[6] = {0, 0, 0, 0, 0, 0};
+  constexpr int kClosures = 9;
+  double z2[kClosures] = {};
   const int fits = 200;
-  const double weight = 0.7 / 0.95; // kappa_P = 0.95
   for (int r = 0; r < fits; ++r) {
     const auto measured = synthetic(points, m, f, 0.003, rng);
-    const FrequencyClosures c = fit_closures(105, points, measured, weight, 0.05);
-    // The diagonal model's force reproduces the unforced drift: m_ll f_l = c_l.
-    const double truth[6] = {
-        m[0][0], m[1][1], m[0][1], m[1][0], (m[0][0] * f[0] + m[0][1] * f[1]) / m[0][0],
-        f[1]}; // the full-matrix push of the small layer is f_s
-    const Estimate* got[6] = {&c.mobility_big,    &c.mobility_small, &c.cross_big_small,
-                              &c.cross_small_big, &c.wall_force_big, &c.matrix_push_small};
-    for (int k = 0; k < 6; ++k) {
+    const FrequencyClosures c = fit_closures(105, points, measured, cell, 0.05);
+    // The model's push is the true f; the diagonal one reproduces the free drift alone.
+    const double truth[kClosures] = {m[0][0], m[1][1], m[0][1],
+                                     m[1][0], f[0],    f[1],
+                                     0.5,     1.0,     (m[0][0] * f[0] + m[0][1] * f[1]) / m[0][0]};
+    const Estimate* got[kClosures] = {
+        &c.mobility_big,      &c.mobility_small, &c.cross_big_small,
+        &c.cross_small_big,   &c.wall_force_big, &c.wall_force_small,
+        &c.mobility_coupling, &c.reciprocity,    &c.diagonal_push_big};
+    for (int k = 0; k < kClosures; ++k) {
       const double z = (got[k]->value - truth[k]) / got[k]->error;
       ASSERT_LT(std::abs(z), 4) << "closure " << k << " fit " << r;
       z2[k] += z * z;
     }
     EXPECT_NEAR(c.pressure_factor.value, 0.95, 4 * c.pressure_factor.error);
     EXPECT_NEAR(c.matrix_push_big.value, f[0], 4 * c.matrix_push_big.error);
+    EXPECT_NEAR(c.matrix_push_small.value, f[1], 4 * c.matrix_push_small.error);
   }
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < kClosures; ++k) {
     EXPECT_GT(std::sqrt(z2[k] / fits), 0.8) << "closure " << k;
     EXPECT_LT(std::sqrt(z2[k] / fits), 1.2) << "closure " << k;
   }
@@ -168,13 +179,13 @@ TEST(CalibrationFit, ConvergesOnlyWhenEveryTabulatedClosureMeetsTheTarget) {
   const auto points = design_points(105, {0.05, 0.1});
   std::mt19937_64 rng(3);
   const auto quiet = synthetic(points, m, f, 1e-5, rng);
-  EXPECT_TRUE(fit_closures(105, points, quiet, 1.0, 0.05).converged);
+  EXPECT_TRUE(fit_closures(105, points, quiet, CellLayers{}, 0.05).converged);
   const auto noisy = synthetic(points, m, f, 0.02, rng);
-  const FrequencyClosures c = fit_closures(105, points, noisy, 1.0, 0.05);
+  const FrequencyClosures c = fit_closures(105, points, noisy, CellLayers{}, 0.05);
   EXPECT_FALSE(c.converged);
   EXPECT_GT(c.worst_relative_error, 0.05);
   EXPECT_FALSE(c.worst_closure.empty());
-  EXPECT_THROW(fit_closures(105, {points[0], points[1]}, {quiet[0], quiet[1]}, 1.0, 0.05),
+  EXPECT_THROW(fit_closures(105, {points[0], points[1]}, {quiet[0], quiet[1]}, CellLayers{}, 0.05),
                std::invalid_argument);
 }
 

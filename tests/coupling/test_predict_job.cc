@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `ratchet predict`: the optimum of a sampled curve, the resampling of a closure table within
 // its errors, and the job on a table with errors (its answer, its files, its bad inputs).
+#include "continuum/closures.h"
 #include "coupling/io/json.h"
 #include "coupling/jobs/predict_job.h"
 #include "coupling/prediction/prediction.h"
@@ -61,20 +62,41 @@ TEST(Prediction, ResamplesDrawWithinTheErrorsAndStayPhysical) {
 }
 
 TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero) {
-  // Drawing (c, m) instead of (f, m): with no error on c = f m, every draw's f' m' is c.
-  ClosureRows t;
-  t.columns = {"wall_force_small", "mobility_small"};
-  t.rpm = {100};
-  t.values = {{0.05, 0.4}};
-  ClosureRows e = t;
-  e.values = {{0.01, 0.1}};
-  e.columns.push_back("free_drift_small");
-  e.values[0].push_back(0.0);
-  for (int k = 0; k < 200; ++k) {
-    const ClosureRows r = resample(t, e, 1.0, k);
-    if (r.values[0][1] > 0) {
-      EXPECT_NEAR(r.values[0][0] * r.values[0][1], 0.02, 1e-12);
+  // Drawing (c, M) instead of (f, M): with no error on the free drifts c = M f, every draw's
+  // push reproduces them with the drawn matrix, M' f' = c, coupled (chi != 0) or not. The
+  // matrix is the model's (ClosureValues::cross_mobilities) at the cell's thicknesses.
+  for (double chi : {0.0, 0.6}) {
+    ClosureRows t;
+    t.columns = {"wall_force_big", "wall_force_small", "mobility_big",
+                 "mobility_small", "pressure_factor",  "mobility_coupling"};
+    t.rpm = {100};
+    t.values = {{0.04, 0.05, 0.6, 0.4, 0.9, chi}};
+    ClosureRows e = t;
+    e.values = {{0.01, 0.01, 0.1, 0.1, 0.05, 0.1}};
+    e.columns.insert(e.columns.end(), {"free_drift_big", "free_drift_small", "cell_big_thickness",
+                                       "cell_small_thickness"});
+    e.values[0].insert(e.values[0].end(), {0.0, 0.0, 1.2, 0.8});
+    continuum::ClosureValues nominal;
+    nominal.wall_force_big = 0.04, nominal.wall_force_small = 0.05;
+    nominal.mobility_big = 0.6, nominal.mobility_small = 0.4;
+    nominal.pressure_factor = 0.9, nominal.mobility_coupling = chi;
+    const auto x = nominal.cross_mobilities(1.2, 0.8);
+    const double c[2] = {0.6 * 0.04 + x[0] * 0.05, x[1] * 0.04 + 0.4 * 0.05};
+    int checked = 0;
+    for (int k = 0; k < 200; ++k) {
+      const ClosureRows r = resample(t, e, 1.0, k);
+      const auto& v = r.values[0];
+      if (!(v[2] > 0 && v[3] > 0)) continue;
+      continuum::ClosureValues drawn = nominal;
+      drawn.mobility_big = v[2], drawn.mobility_small = v[3];
+      drawn.pressure_factor = v[4], drawn.mobility_coupling = v[5];
+      EXPECT_LE(std::abs(v[5]), 1.0);
+      const auto y = drawn.cross_mobilities(1.2, 0.8);
+      EXPECT_NEAR(v[2] * v[0] + y[0] * v[1], c[0], 1e-12) << "chi = " << chi;
+      EXPECT_NEAR(y[1] * v[0] + v[3] * v[1], c[1], 1e-12) << "chi = " << chi;
+      ++checked;
     }
+    EXPECT_GT(checked, 150);
   }
 }
 

@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: MIT
+// The coupled mobility matrix of the two-layer model (closures' chi): its Onsager form and
+// the push that reproduces a measured free drift, the exact Jacobian of the coupled fluxes,
+// positivity at dry nodes, and the steady state, which the mobilities must not change.
+// (The linearised decay rates with the coupling on: test_transients.cc, cosine modes.)
+#include "continuum/time_integration.h"
+#include "continuum/two_layer_model.h"
+#include "tests/continuum/invariants.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace ratchet::continuum;
+
+namespace {
+
+ClosureValues coupled(double chi, double r = 0.8) {
+  ClosureValues c;
+  c.wall_force_big = 0.04, c.wall_force_small = 0.01;
+  c.mobility_big = 0.7, c.mobility_small = 0.2;
+  c.diffusion_big = 0.03, c.diffusion_small = 0.02;
+  c.pressure_factor = r, c.density_ratio = 1, c.earth_pressure = 1, c.mobility_coupling = chi;
+  return c;
+}
+
+} // namespace
+
+// Onsager reciprocity in the model's energy variables (r mu_b, mu_s): r h_b m_bs = h_s m_sb,
+// and m_bs m_sb = chi^2 m_b m_s 4 h_b h_s / (h_b + h_s)^2, for any thicknesses; and the push
+// from a free drift solves M f = c. All identities: round-off tolerances.
+TEST(MobilityCoupling, CrossMobilitiesAreReciprocalAndThePushGivesTheFreeDrift) {
+  for (double hb : {0.1, 1.0, 3.0})
+    for (double hs : {0.2, 1.0}) {
+      const ClosureValues c = coupled(0.6);
+      const auto [m_bs, m_sb] = c.cross_mobilities(hb, hs);
+      const double r = c.pressure_ratio();
+      EXPECT_NEAR(r * hb * m_bs, hs * m_sb, 1e-14);
+      EXPECT_NEAR(m_bs * m_sb,
+                  0.36 * c.mobility_big * c.mobility_small * 4 * hb * hs / ((hb + hs) * (hb + hs)),
+                  1e-14);
+      const auto [fb, fs] = c.push_for_free_drift(0.03, -0.01, hb, hs);
+      EXPECT_NEAR(c.mobility_big * fb + m_bs * fs, 0.03, 1e-14);
+      EXPECT_NEAR(m_sb * fb + c.mobility_small * fs, -0.01, 1e-14);
+    }
+  ClosureValues immobile = coupled(0.6);
+  immobile.mobility_small = 0;
+  EXPECT_EQ(immobile.cross_mobilities(1, 1)[0], 0.0);
+  EXPECT_THROW(immobile.push_for_free_drift(0.01, 0.0, 1, 1), std::invalid_argument);
+}
+
+// The assembled Jacobian against central differences of rhs, on a rough state with both
+// layers wet (no clamp active) and the coupling strong. Central differences with step
+// delta err by delta^2 f'''/6 plus round-off eps |f| / delta: with delta = 1e-6 and
+// |f'''| <= 2 D/(m h^3) ~ 1e3 for h >= 0.05, both are below 1e-8 of the largest entry.
+TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
+  for (double chi : {0.0, 0.9, -0.5}) {
+    TwoLayerModel model(10.0, 12, coupled(chi));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> thickness(0.05, 1.5);
+    Vector h(2 * model.nodes());
+    for (auto& v : h) v = thickness(rng);
+    model.assemble_jacobian(h);
+    const auto& J = model.jacobian();
+    double scale = 0;
+    for (auto it = J.begin(); it != J.end(); ++it) scale = std::max(scale, std::abs(it->value()));
+    const double delta = 1e-6;
+    Vector up, down;
+    double worst = 0;
+    for (unsigned int col = 0; col < h.size(); ++col) {
+      Vector hp = h, hm = h;
+      hp[col] += delta, hm[col] -= delta;
+      model.rhs(hp, up);
+      model.rhs(hm, down);
+      for (unsigned int row = 0; row < h.size(); ++row) {
+        const double fd = (up[row] - down[row]) / (2 * delta);
+        const double exact = J.el(row, col);
+        worst = std::max(worst, std::abs(fd - exact));
+        if (exact == 0 && fd != 0) {
+          EXPECT_LT(std::abs(fd), 1e-8 * scale)
+              << "entry outside the pattern: " << row << ", " << col;
+        }
+      }
+    }
+    std::printf("chi = %.1f: largest |J - J_fd| = %.2e of max |J| = %.2e\n", chi, worst, scale);
+    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi;
+  }
+}
+
+// A node where the top layer is dry must not lose any of it, also where the small layer's
+// potential drives the big one out of it through the coupling: each layer is upwinded by its
+// total driving difference, so the flux out of a node carries that node's thickness. Only the
+// smoothed upwind switch (|xi| < w) leaks: there the weight of the wet neighbour is at least
+// -max_s s (1 - s/w)^2 / 2 = -(2/27) w, so dh_j/dt >= -(2/27) w m k h_i / M_j per edge.
+TEST(MobilityCoupling, ADryNodeLosesNothingThroughTheCoupling) {
+  const ClosureValues c = coupled(0.95);
+  TwoLayerModel model(10.0, 40, c);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> thickness(0.0, 1.0), coin(0, 1);
+  int dry_nodes = 0, leaking = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Vector h(2 * model.nodes());
+    for (unsigned int i = 0; i < model.nodes(); ++i) {
+      h[model.index(big_layer, i)] = coin(rng) < 0.4 ? 0.0 : thickness(rng);
+      // A steep bottom layer: its potential differences dominate, as where the coupling
+      // would drain the top layer with a flux upwinded by its own potential alone.
+      h[model.index(small_layer, i)] = 2 * thickness(rng) + (i % 2 ? 1.5 : 0);
+    }
+    Vector dhdt;
+    model.rhs(h, dhdt);
+    const double dy = model.length() / 40;
+    const double k = 1 / dy, w = TwoLayerModel::kUpwindWidth * c.earth_pressure;
+    for (unsigned int j = 0; j < model.nodes(); ++j) {
+      if (h[model.index(big_layer, j)] != 0) continue;
+      ++dry_nodes;
+      double leak = 0;
+      for (int side : {-1, 1}) {
+        const int i = static_cast<int>(j) + side;
+        if (i < 0 || i >= static_cast<int>(model.nodes())) continue;
+        leak += (2.0 / 27) * w * c.mobility_big * k * h[model.index(big_layer, i)];
+      }
+      const double bound = leak / model.node_areas()[j];
+      EXPECT_GE(dhdt[model.index(big_layer, j)], -bound) << "trial " << trial << ", node " << j;
+      leaking += dhdt[model.index(big_layer, j)] < 0;
+    }
+  }
+  EXPECT_GT(dry_nodes, 1000); // the test saw enough dry nodes to mean something
+  std::printf("%d dry nodes, %d losing within the smoothed switch's leak\n", dry_nodes, leaking);
+}
+
+// At a steady state with both layers everywhere (remixing on) every edge flux vanishes, and
+// since the mobility matrix is invertible there, both potentials are constant: the steady
+// state minimises the energy and cannot depend on the mobilities. So runs with chi = 0 and
+// chi = 0.8 must end at the same profile, within the solvers' tolerance (rtol 1e-8 of the
+// thickness, a margin of 100 for the slow final approach), while their transients differ by
+// far more: sigma_s at a quarter of the relaxation time moves with the coupling.
+TEST(MobilityCoupling, MobilitiesChangeTheTransientNotTheSteadyState) {
+  const double L = 20;
+  auto run = [&](double chi, double end_time, Vector& h) {
+    TwoLayerModel model(L, 80, coupled(chi));
+    h = model.make_state(0.5, 0.5);
+    TimeParameters time;
+    time.end_time = end_time, time.output_interval = end_time / 10;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    expect_invariants(report, model, h, time.relative_tolerance);
+    return model.segregation_index(h);
+  };
+  const TwoLayerModel probe(L, 80, coupled(0));
+  const Vector flat = probe.make_state(0.5, 0.5);
+  const double tau =
+      std::max(probe.relaxation_time(flat, big_layer), probe.relaxation_time(flat, small_layer));
+  Vector h0, h1, early0, early1;
+  const double s0 = run(0.0, 40 * tau, h0), s1 = run(0.8, 40 * tau, h1);
+  const double e0 = run(0.0, 0.25 * tau, early0), e1 = run(0.8, 0.25 * tau, early1);
+  Vector diff = h1;
+  diff -= h0;
+  std::printf("steady sigma_s %.6f vs %.6f (|dh| %.2e); at tau/4 %.4f vs %.4f\n", s0, s1,
+              diff.linfty_norm(), e0, e1);
+  EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
+  EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
+}
