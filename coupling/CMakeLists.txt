@@ -30,6 +30,7 @@ ratchet_use_dealii(ratchet_coupling)
 target_link_libraries(ratchet_coupling ratchet_io ratchet_dem ratchet_continuum)
 
 add_library(ratchet_jobs
+  jobs/cached_dem_run.cc
   jobs/calibrate_job.cc
   jobs/calibrate_report.cc
   jobs/continuum_job.cc

@@ -4,70 +4,18 @@
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
 #include "coupling/calibration/ranks.h"
-#include "coupling/calibration/run_cache.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
 #include "coupling/jobs/calibrate_report.h"
-#include "coupling/jobs/dem_job.h"
+#include "coupling/jobs/cached_dem_run.h"
 
 #include <cmath>
 #include <cstdio>
-#include <fcntl.h>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace ratchet {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-/// Sends the process's stdout and stderr to a file while it lives: a short run's own lines
-/// go to the log in its folder, the calibration's progress stays on the terminal.
-class OutputToFile {
-public:
-  explicit OutputToFile(const fs::path& path) {
-    std::fflush(stdout);
-    std::fflush(stderr);
-    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd < 0) return; // the run then writes to the terminal, which loses nothing
-    for (int k = 0; k < 2; ++k) {
-      saved_[k] = dup(kStreams[k]);
-      if (saved_[k] >= 0) dup2(fd, kStreams[k]);
-    }
-    close(fd);
-  }
-  ~OutputToFile() {
-    std::fflush(stdout);
-    std::fflush(stderr);
-    for (int k = 0; k < 2; ++k)
-      if (saved_[k] >= 0) {
-        dup2(saved_[k], kStreams[k]);
-        close(saved_[k]);
-      }
-  }
-  OutputToFile(const OutputToFile&) = delete;
-  OutputToFile& operator=(const OutputToFile&) = delete;
-
-private:
-  static constexpr int kStreams[2] = {STDOUT_FILENO, STDERR_FILENO};
-  int saved_[2] = {-1, -1};
-};
-
-/// The warnings a finished run's summary.json lists (settling not converged, ...).
-std::vector<std::string> run_warnings(const fs::path& dir) {
-  std::vector<std::string> w;
-  try {
-    const io::Json j = io::read_json((dir / "summary.json").string());
-    if (j.contains("warnings") && j["warnings"].is_array())
-      for (const auto& x : j["warnings"])
-        if (x.is_string()) w.push_back(x.get<std::string>());
-  } catch (const std::exception&) {
-  }
-  return w;
-}
-
-} // namespace
 
 void CalibrateJob::declare(ParameterRegistry& r) {
   scene_.declare(r);
@@ -103,12 +51,11 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   // differ only in N and F), so that a bad combination fails before the first run.
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
     const CalibrationPoint p{rpm, calibration_.body_forces.back(), 0};
-    std::string key;
-    DemJob probe;
     try {
-      checked_definition(
-          probe,
-          point_options(p, calibration_.transient_cycles + calibration_.max_window_cycles, key));
+      locate_cached_dem(point_overrides(scene_values_, calibration_, p,
+                                        calibration_.transient_cycles +
+                                            calibration_.max_window_cycles),
+                        calibration_.cache_directory);
     } catch (const ParameterError& e) {
       throw ParameterError("the calibration run at " + p.label() + ": " + e.what());
     }
@@ -122,63 +69,16 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   return text;
 }
 
-JobOptions CalibrateJob::point_options(const CalibrationPoint& p, double cycles,
-                                       std::string& key) const {
-  JobOptions o;
-  o.overrides = point_overrides(scene_values_, calibration_, p, cycles);
-  DemJob probe;
-  key = run_key(checked_definition(probe, o));
-  o.output_dir = (fs::path(calibration_.cache_directory) / ("run-" + key)).string();
-  return o;
-}
-
 CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles, bool cached_only) {
+  const CachedDemRun run =
+      run_cached_dem(point_overrides(scene_values_, calibration_, p, cycles),
+                     calibration_.cache_directory, cycles, cached_only,
+                     "calibration run at " + p.label());
   CalibrationRun r;
   r.point = p;
-  JobOptions o = point_options(p, cycles, r.key);
-  const fs::path dir = o.output_dir;
-  const CachedRun cached = inspect_cached_run(dir, cycles);
-  const double t0 = wall_now();
-  if (cached.state != CachedRun::State::complete) {
-    if (cached_only)
-      throw std::runtime_error("the calibration run at " + p.label() + " is missing from " +
-                               dir.string() + " after the rank that ran it finished");
-    fs::create_directories(dir);
-    JobOptions fresh = o;
-    fresh.force = true;
-    fresh.quiet = true; // its progress lines would only fill the log
-    auto run = [&](const JobOptions& options) {
-      OutputToFile log(dir / "log.txt");
-      DemJob job;
-      return run_job(job, options);
-    };
-    bool extended = false;
-    int rc = 0;
-    if (cached.state == CachedRun::State::resumable) {
-      JobOptions resume = fresh;
-      char text[40];
-      std::snprintf(text, sizeof text, "run/cycles=%.17g", cycles);
-      resume.overrides = {text};
-      resume.force = false;
-      resume.resume = true;
-      rc = run(resume);
-      extended = rc == 0;
-    }
-    // No checkpoint, or one this run cannot continue from (an older format, a killed longer
-    // run): run it afresh.
-    if (!extended) rc = run(fresh);
-    if (rc != 0)
-      throw std::runtime_error("the calibration run at " + p.label() + " failed (exit code " +
-                               std::to_string(rc) + "): see " + (dir / "log.txt").string() +
-                               " and " + (dir / "summary.json").string());
-    r.source = extended ? "extended" : "ran";
-    // An extension runs from the previous end (a killed run's checkpoint: less, not counted).
-    r.cycles_run = extended ? cycles - cached.cycles : cycles;
-  } else {
-    r.source = "cached";
-  }
-  r.seconds = wall_now() - t0;
-  r.warnings = run_warnings(dir);
+  r.key = run.key, r.source = run.source, r.seconds = run.seconds, r.cycles_run = run.cycles_run;
+  r.warnings = run.warnings;
+  const fs::path& dir = run.dir;
   const std::string series_file = (dir / "time_series.h5").string();
   dem::TimeSeries series =
       io::read_time_series_h5(series_file, measured_columns(calibration_.sections));

@@ -28,8 +28,6 @@ public:
   Status compute(const JobOptions& options) override;
 
 private:
-  /// The DemJob options of a point's run of `cycles` cycles, and its cache folder.
-  JobOptions point_options(const CalibrationPoint& p, double cycles, std::string& key) const;
   /// Run (or continue, or find in the cache) one point; `cached_only`: another rank ran it.
   CalibrationRun run_point(const CalibrationPoint& p, double cycles, bool cached_only);
   /// The rounds of runs and fits, spread over the ranks; fills plan_ on every rank.

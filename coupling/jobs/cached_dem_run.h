@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// One `ratchet dem` run kept in a cache folder named by its definition's hash
+// (calibration/run_cache.h): found when it has finished, continued from its checkpoint when it
+// is shorter or was killed, else run afresh. Its own output goes to log.txt in its folder. The
+// calibration's short runs and the verification's full ones are run this way.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ratchet {
+
+struct CachedDemRun {
+  std::string key;                   ///< the folder is CACHE/run-<key>
+  std::filesystem::path dir;
+  std::string source;                ///< "ran", "extended" (continued) or "cached"
+  double seconds = 0;                ///< wall time spent on it in this call
+  double cycles_run = 0;             ///< shaking cycles run for it in this call
+  std::vector<std::string> warnings; ///< from its summary.json (settling not converged, ...)
+};
+
+/// The cache key and folder of the run that `overrides` (every parameter it sets;
+/// "section/name=value") define. Throws ParameterError when they are not a valid DEM case.
+CachedDemRun locate_cached_dem(const std::vector<std::string>& overrides,
+                               const std::string& cache_directory);
+
+/// Finds, continues or runs the run of `overrides`, `cycles` cycles long (its run/cycles).
+/// `cached_only`: another MPI rank ran it, so it must be there. Throws std::runtime_error
+/// naming `label` ("calibration run at N = 105 rpm, ...") and the run's log when it fails.
+CachedDemRun run_cached_dem(const std::vector<std::string>& overrides,
+                            const std::string& cache_directory, double cycles, bool cached_only,
+                            const std::string& label);
+
+} // namespace ratchet
