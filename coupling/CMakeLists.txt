@@ -25,6 +25,7 @@ add_library(ratchet_coupling
   dem_run.cc
   experiment.cc
   prediction/prediction.cc
+  verification/verification.cc
 )
 ratchet_use_dealii(ratchet_coupling)
 target_link_libraries(ratchet_coupling ratchet_io ratchet_dem ratchet_continuum)
@@ -40,6 +41,7 @@ add_library(ratchet_jobs
   jobs/job.cc
   jobs/output_folder.cc
   jobs/predict_job.cc
+  jobs/verify_job.cc
 )
 ratchet_use_dealii(ratchet_jobs)
 target_link_libraries(ratchet_jobs ratchet_coupling)

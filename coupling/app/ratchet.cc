@@ -5,6 +5,7 @@
 #include "coupling/jobs/continuum_job.h"
 #include "coupling/jobs/dem_job.h"
 #include "coupling/jobs/predict_job.h"
+#include "coupling/jobs/verify_job.h"
 #include "coupling/version.h"
 
 #include <csignal>
@@ -34,7 +35,11 @@ const char* kUsage =
     "                         the calibrated continuum model's sigma_s(N), P', kappa and the\n"
     "                         optimal frequency, with the uncertainty from the closure errors\n"
     "                         (calibration.csv beside TABLE); CASE.prm is a continuum case\n"
-    "  parameters [dem|continuum|calibrate|predict] [CASE.prm]\n"
+    "  verify [CASE.prm] --closures TABLE\n"
+    "                         predict, then full DEM of the calibrated scene (parameters.prm\n"
+    "                         beside TABLE) at the same frequencies, verification/seeds runs\n"
+    "                         each (cached), compared at prediction/observation cycles\n"
+    "  parameters [dem|continuum|calibrate|predict|verify] [CASE.prm]\n"
     "                         print the documented parameter file of a command ('dem' by\n"
     "                         default): defaults, or the case with its --set overrides\n"
     "\n"
@@ -43,7 +48,8 @@ const char* kUsage =
     "                            --set \"shaking/frequency=110\"\n"
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
     "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
-    "  --closures TABLE          predict: the closure table (same as --set closures/source=table\n"
+    "  --closures TABLE          predict, verify: the closure table (same as --set "
+    "closures/source=table\n"
     "                            --set \"closures/table file=TABLE\")\n"
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
     "                            (dem only; --set may change only run/cycles, run/progress\n"
@@ -84,14 +90,15 @@ int main(int argc, char** argv) {
   }
   try {
     if (command != "dem" && command != "continuum" && command != "calibrate" &&
-        command != "predict" && command != "parameters")
+        command != "predict" && command != "verify" && command != "parameters")
       return usage_error("unknown command '" + command + "'");
     ratchet::JobOptions o;
     int first = 2;
     std::string model = "dem";
     if (command == "parameters" && argc > 2 &&
         (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0 ||
-         std::strcmp(argv[2], "calibrate") == 0 || std::strcmp(argv[2], "predict") == 0))
+         std::strcmp(argv[2], "calibrate") == 0 || std::strcmp(argv[2], "predict") == 0 ||
+         std::strcmp(argv[2], "verify") == 0))
       model = argv[2], first = 3;
     for (int k = first; k < argc; ++k) {
       const std::string a = argv[k];
@@ -134,6 +141,8 @@ int main(int argc, char** argv) {
       job = std::make_unique<ratchet::CalibrateJob>();
     else if (model == "predict")
       job = std::make_unique<ratchet::PredictJob>();
+    else if (model == "verify")
+      job = std::make_unique<ratchet::VerifyJob>();
     else
       job = std::make_unique<ratchet::ContinuumJob>();
     if (command == "parameters") {
@@ -141,8 +150,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.resume && !job->resumable()) return usage_error("--resume is for 'dem' runs only");
-    if (model != "calibrate") return ratchet::run_job(*job, o);
-    // Under mpirun the calibration's runs spread over the ranks; rank 0 writes the results.
+    if (model != "calibrate" && model != "verify") return ratchet::run_job(*job, o);
+    // Under mpirun the calibration's and the verification's DEM runs spread over the ranks;
+    // rank 0 writes the results.
     ratchet::ranks::Session mpi(argc, argv);
     o.output_rank = ratchet::ranks::rank() == 0;
     return ratchet::run_job(*job, o);

@@ -112,9 +112,9 @@ CachedDemRun run_cached_dem(const std::vector<std::string>& overrides,
     // run): run it afresh.
     if (!extended) rc = run(fresh);
     if (rc != 0)
-      throw std::runtime_error("the " + label + " failed (exit code " +
-                               std::to_string(rc) + "): see " + (r.dir / "log.txt").string() +
-                               " and " + (r.dir / "summary.json").string());
+      throw std::runtime_error("the " + label + " failed (exit code " + std::to_string(rc) +
+                               "): see " + (r.dir / "log.txt").string() + " and " +
+                               (r.dir / "summary.json").string());
     r.source = extended ? "extended" : "ran";
     // An extension runs from the previous end (a killed run's checkpoint: less, not counted).
     r.cycles_run = extended ? cycles - cached.cycles : cycles;

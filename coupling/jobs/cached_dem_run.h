@@ -12,7 +12,7 @@
 namespace ratchet {
 
 struct CachedDemRun {
-  std::string key;                   ///< the folder is CACHE/run-<key>
+  std::string key; ///< the folder is CACHE/run-<key>
   std::filesystem::path dir;
   std::string source;                ///< "ran", "extended" (continued) or "cached"
   double seconds = 0;                ///< wall time spent on it in this call

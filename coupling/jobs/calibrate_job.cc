@@ -6,8 +6,8 @@
 #include "coupling/calibration/ranks.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
-#include "coupling/jobs/calibrate_report.h"
 #include "coupling/jobs/cached_dem_run.h"
+#include "coupling/jobs/calibrate_report.h"
 
 #include <cmath>
 #include <cstdio>
@@ -52,10 +52,10 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
     const CalibrationPoint p{rpm, calibration_.body_forces.back(), 0};
     try {
-      locate_cached_dem(point_overrides(scene_values_, calibration_, p,
-                                        calibration_.transient_cycles +
-                                            calibration_.max_window_cycles),
-                        calibration_.cache_directory);
+      locate_cached_dem(
+          point_overrides(scene_values_, calibration_, p,
+                          calibration_.transient_cycles + calibration_.max_window_cycles),
+          calibration_.cache_directory);
     } catch (const ParameterError& e) {
       throw ParameterError("the calibration run at " + p.label() + ": " + e.what());
     }
@@ -70,10 +70,9 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
 }
 
 CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles, bool cached_only) {
-  const CachedDemRun run =
-      run_cached_dem(point_overrides(scene_values_, calibration_, p, cycles),
-                     calibration_.cache_directory, cycles, cached_only,
-                     "calibration run at " + p.label());
+  const CachedDemRun run = run_cached_dem(point_overrides(scene_values_, calibration_, p, cycles),
+                                          calibration_.cache_directory, cycles, cached_only,
+                                          "calibration run at " + p.label());
   CalibrationRun r;
   r.point = p;
   r.key = run.key, r.source = run.source, r.seconds = run.seconds, r.cycles_run = run.cycles_run;

@@ -87,15 +87,6 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
 
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double at = q * (v.size() - 1);
-  const std::size_t k = static_cast<std::size_t>(at);
-  return k + 1 < v.size() ? v[k] + (at - k) * (v[k + 1] - v[k]) : v.back();
-}
-
 std::string number(double v) {
   if (!std::isfinite(v)) return "nan";
   char text[40];
@@ -124,7 +115,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   const double start = wall_now();
   std::printf("Ratchet %s predict: %zu frequencies, observation at %g cycles, %d resamples\n",
               kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
-  const PredictedCurve nominal = predict_curve(
+  nominal_ = predict_curve(
       case_, frequencies_, prediction_.observation_cycles, [&](const PredictedPoint& p) {
         if (!opt.quiet)
           std::printf("  N = %6.1f rpm: sigma_s = %.4f steady%s, %.4f at %g "
@@ -132,9 +123,11 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
                       p.rpm, p.sigma_steady, p.steady ? "" : " (NOT steady)", p.sigma_observed,
                       prediction_.observation_cycles, p.pressure_gradient, p.kappa);
       });
-  const double nominal_seconds = wall_now() - start;
-
-  std::vector<PredictedCurve> resampled;
+  nominal_seconds_ = wall_now() - start;
+  const PredictedCurve& nominal = nominal_;
+  const double nominal_seconds = nominal_seconds_;
+  std::vector<PredictedCurve>& resampled = resampled_;
+  resampled.clear();
   std::vector<std::string> failures;
   for (int k = 0; k < prediction_.resamples; ++k) {
     const ClosureRows rows =

@@ -21,6 +21,16 @@ public:
   std::string default_output_directory() const override { return case_.output.directory; }
   Status run(OutputFolder& out, const JobOptions& options) override;
 
+protected:
+  /// The curves of the last run(): the nominal table's and each resample's.
+  PredictedCurve nominal_;
+  std::vector<PredictedCurve> resampled_;
+  double nominal_seconds_ = 0; ///< wall time of the nominal curve
+  const ContinuumCase& continuum_case() const { return case_; }
+  const std::vector<double>& frequencies() const { return frequencies_; }
+  const PredictionParameters& prediction() const { return prediction_; }
+  const std::string& table_path() const { return table_path_; }
+
 private:
   /// The calibration's scene (parameters.prm beside the table) against this case: the channel,
   /// the grains and the drive must be the same. Throws ParameterError naming the first

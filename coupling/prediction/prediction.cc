@@ -220,6 +220,15 @@ std::string closure_rows_csv(const ClosureRows& t) {
   return s.str();
 }
 
+double percentile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double at = q * (v.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(at);
+  return k + 1 < v.size() ? v[k] + (at - k) * (v[k + 1] - v[k]) : v.back();
+}
+
 double best_frequency(const std::vector<double>& rpm, const std::vector<double>& sigma) {
   std::size_t k = 0;
   for (std::size_t i = 1; i < sigma.size(); ++i)

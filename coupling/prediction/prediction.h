@@ -63,6 +63,9 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double
                      unsigned long long seed);
 std::string closure_rows_csv(const ClosureRows& t);
 
+/// The q-quantile (0 <= q <= 1) of the finite values, linearly interpolated; NaN if none.
+double percentile(std::vector<double> values, double q);
+
 /// N_opt of a sampled curve: the largest value, refined by the parabola through it and its
 /// neighbours (kept within them); an end point stays.
 double best_frequency(const std::vector<double>& rpm, const std::vector<double>& sigma);

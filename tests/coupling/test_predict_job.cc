@@ -5,6 +5,7 @@
 #include "coupling/io/json.h"
 #include "coupling/jobs/predict_job.h"
 #include "coupling/prediction/prediction.h"
+#include "tests/coupling/calibration_folder.h"
 #include "tests/coupling/quiet_job.h"
 
 #include <cmath>
@@ -100,26 +101,6 @@ TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero
   }
 }
 
-/// A calibration folder: closures.csv and calibration.csv with errors of 5 %.
-fs::path write_calibration(const fs::path& dir) {
-  fs::create_directories(dir);
-  const std::vector<double> rpm{90, 95, 100, 105, 110, 115, 120};
-  std::ofstream t(dir / "closures.csv"), e(dir / "calibration.csv");
-  t << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
-       "diffusion_small,pressure_factor\n";
-  e << "frequency,wall_force_big_error,wall_force_small_error,mobility_big_error,"
-       "mobility_small_error,diffusion_big_error,diffusion_small_error,pressure_factor_error\n";
-  for (double n : rpm) {
-    const double g = (n - 80) / 40; // closures rising with the drive, as measured
-    const double v[7] = {0.02 * g, 0.012 * g, 1.0 * g, 0.5 * g * g, 0.02, 0.02, 0.9};
-    t << n;
-    e << n;
-    for (double x : v) t << "," << x, e << "," << 0.05 * x;
-    t << "\n", e << "\n";
-  }
-  return dir / "closures.csv";
-}
-
 int predict(const std::vector<std::string>& overrides, const fs::path& out) {
   PredictJob job;
   return testing::run_job_quietly(job, overrides, out);
@@ -128,7 +109,7 @@ int predict(const std::vector<std::string>& overrides, const fs::path& out) {
 TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
   const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_predict_job";
   fs::remove_all(dir);
-  const fs::path table = write_calibration(dir / "calibration");
+  const fs::path table = testing::write_calibration(dir / "calibration");
   const std::vector<std::string> base{"closures/source=table",
                                       "closures/table file=" + table.string(),
                                       "prediction/resamples=4", "time/end time=20000"};

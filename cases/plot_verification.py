@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Plot a `ratchet verify` result: sigma_s against N at the observation time, full DEM (each
+seed, and the seeds' mean with its standard error) against the calibrated model (nominal, with
+the 16-84 % band of the resampled closure tables), both optimal frequencies marked. Writes
+verification.png beside verification.csv.
+Usage: cases/plot_verification.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
+Exit code 0 when the figure was written, 1 when there is nothing to plot."""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def read_rows(path):
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("output_dir")
+    args = parser.parse_args()
+    rows = read_rows(os.path.join(args.output_dir, "verification.csv"))
+    if not rows:
+        print(f"{args.output_dir}/verification.csv: missing or empty, nothing to plot")
+        return 1
+    runs = read_rows(os.path.join(args.output_dir, "verification_runs.csv")) or []
+    col = {k: [number(r[k]) for r in rows] for k in rows[0]}
+    summary = {}
+    try:
+        with open(os.path.join(args.output_dir, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, ValueError):
+        print("summary.json: unreadable, N_opt not marked")
+    v = summary.get("verification", {})
+    n = col["frequency"]
+
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    if runs:
+        ax.plot([number(r["frequency"]) for r in runs], [number(r["sigma_s"]) for r in runs],
+                ".", color="0.6", label="DEM, each seed")
+    ax.errorbar(n, col["dem_sigma_mean"],
+                yerr=[e if math.isfinite(e) else 0 for e in col["dem_sigma_error"]],
+                fmt="s-", color="k", capsize=3, label="DEM, mean ± standard error")
+    ax.plot(n, col["model_sigma"], "o-", color="C1", label="calibrated model")
+    lo, hi = col["model_sigma_p16"], col["model_sigma_p84"]
+    if any(math.isfinite(x) for x in lo):
+        ax.fill_between(n, lo, hi, color="C1", alpha=0.2, linewidth=0)
+    for key, colour in (("optimal_frequency_dem", "k"), ("optimal_frequency_model", "C1")):
+        if isinstance(v.get(key), (int, float)):
+            ax.axvline(v[key], color=colour, linestyle="--", linewidth=1)
+    cycles = v.get("cycles", summary.get("observation_cycles"))
+    ax.set_xlabel("shaking frequency N [rpm]")
+    ax.set_ylabel(f"σ_s after {cycles:g} cycles" if isinstance(cycles, (int, float))
+                  else "σ_s")
+    k_n = v.get("normal_stiffness")
+    ax.set_title("model vs full DEM" + (f" (k_n = {k_n:g}, {v.get('seeds')} seeds)"
+                                         if isinstance(k_n, (int, float)) else ""), fontsize=9)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    out = os.path.join(args.output_dir, "verification.png")
+    fig.savefig(out + ".tmp.png", dpi=120)
+    os.replace(out + ".tmp.png", out)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

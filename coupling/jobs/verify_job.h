@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// `ratchet verify`: the calibrated model's prediction (as `ratchet predict`) checked against
+// full DEM of the calibrated scene at the same frequencies, several seeds each, at the
+// observation time: verification.csv (DEM mean and scatter beside the model's value and band),
+// verification_runs.csv, and the comparison in summary.json. The full runs are cached like the
+// calibration's, so a rerun or a killed verification continues.
+
+#include "coupling/calibration/calibration_point.h"
+#include "coupling/jobs/cached_dem_run.h"
+#include "coupling/jobs/predict_job.h"
+#include "coupling/verification/verification.h"
+
+#include <string>
+#include <vector>
+
+namespace ratchet {
+
+class VerifyJob : public PredictJob {
+public:
+  void declare(ParameterRegistry& r) override;
+  std::string prepare(const std::string& case_dir, bool resuming) override;
+  Status run(OutputFolder& out, const JobOptions& options) override;
+  int agree(int code) override;
+  Status compute(const JobOptions& options) override;
+
+private:
+  struct FullRun {
+    double rpm = 0;
+    int seed = 0;
+    CachedDemRun run;
+    double sigma = 0; ///< sigma_s at the observation time
+  };
+  /// The full runs, dealt round-robin to the MPI ranks; every rank returns all of them (the
+  /// others' read from the cache). Progress lines on rank 0.
+  std::vector<FullRun> run_dem(const JobOptions& options);
+  std::vector<FullRun> run_dem_on_ranks(const JobOptions& options);
+
+  VerificationParameters verification_;
+  ParameterValues scene_; ///< the calibration's parameters.prm
+  double normal_stiffness_ = 0;
+  int steps_per_collision_ = 0;
+};
+
+} // namespace ratchet
