@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Plot a `ratchet verify` result: sigma_s against N at the observation time, full DEM (each
 seed, and the seeds' mean with its standard error) against the calibrated model (nominal, with
-the 16-84 % band of the resampled closure tables), both optimal frequencies marked. Writes
-verification.png beside verification.csv.
+the 16-84 % band of the resampled closure tables), both optimal frequencies marked
+(verification.png); and sigma_s against cycle at each frequency, DEM against model
+(history.png, from history.csv). Writes both beside verification.csv.
 Usage: cases/plot_verification.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
 Exit code 0 when the figure was written, 1 when there is nothing to plot."""
 import argparse
@@ -74,11 +75,45 @@ def main():
                                          if isinstance(k_n, (int, float)) else ""), fontsize=9)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    out = os.path.join(args.output_dir, "verification.png")
+    save(fig, os.path.join(args.output_dir, "verification.png"))
+
+    history = read_rows(os.path.join(args.output_dir, "history.csv")) or []
+    frequencies = sorted({number(r["frequency"]) for r in history})
+    if frequencies:
+        columns = min(3, len(frequencies))
+        rows_n = (len(frequencies) + columns - 1) // columns
+        fig, axes = plt.subplots(rows_n, columns, figsize=(3.2 * columns, 2.4 * rows_n),
+                                 sharex=True, sharey=True, squeeze=False)
+        for ax, f in zip(axes.flat, frequencies):
+            mine = [r for r in history if number(r["frequency"]) == f]
+            cycle = [number(r["cycle"]) for r in mine]
+            dem = [number(r["dem_sigma_mean"]) for r in mine]
+            err = [number(r["dem_sigma_error"]) for r in mine]
+            ax.plot(cycle, [number(r["model_sigma"]) for r in mine], "-", color="C1",
+                    label="model")
+            ax.plot(cycle, dem, "-", color="k", label="DEM mean")
+            if any(math.isfinite(e) for e in err):
+                lo = [d - e if math.isfinite(e) else d for d, e in zip(dem, err)]
+                hi = [d + e if math.isfinite(e) else d for d, e in zip(dem, err)]
+                ax.fill_between(cycle, lo, hi, color="0.5", alpha=0.3, linewidth=0)
+            ax.set_title(f"N = {f:g} rpm", fontsize=8)
+        for ax in axes.flat[len(frequencies):]:
+            ax.set_visible(False)
+        for ax in axes[-1]:
+            ax.set_xlabel("cycle")
+        for ax in axes[:, 0]:
+            ax.set_ylabel("σ_s")
+        axes.flat[0].legend(fontsize=7)
+        fig.tight_layout()
+        save(fig, os.path.join(args.output_dir, "history.png"))
+    return 0
+
+
+def save(fig, out):
     fig.savefig(out + ".tmp.png", dpi=120)
     os.replace(out + ".tmp.png", out)
+    plt.close(fig)
     print(f"wrote {out}")
-    return 0
 
 
 if __name__ == "__main__":

@@ -71,6 +71,10 @@ double* closure_value(ClosureValues& v, const std::string& column) {
 std::array<double, 2> ClosureValues::cross_mobilities(double h_big, double h_small) const {
   const double r = pressure_ratio(), m = mobility_big * mobility_small;
   if (mobility_coupling == 0 || m == 0) return {{0, 0}};
+  if (!(r > 0))
+    throw std::invalid_argument("mobility coupling = " + format_number(mobility_coupling) +
+                                " needs r = kappa_P rho_b/rho_s > 0 (the coupling scales with "
+                                "1/sqrt(r))");
   const double total = h_big + h_small;
   if (!(total > 0)) return {{0, 0}};
   return {{2 * mobility_coupling * std::sqrt(m / r) * h_small / total,
@@ -80,11 +84,15 @@ std::array<double, 2> ClosureValues::cross_mobilities(double h_big, double h_sma
 std::array<double, 2> ClosureValues::push_for_free_drift(double c_big, double c_small, double h_big,
                                                          double h_small) const {
   const auto [m_bs, m_sb] = cross_mobilities(h_big, h_small);
-  const double det = mobility_big * mobility_small - m_bs * m_sb;
-  if (!(std::abs(det) > 0))
-    throw std::invalid_argument("the mobility matrix is singular (a layer is immobile, or "
-                                "|mobility coupling| = 1 at equal thicknesses): no push gives "
-                                "the free drift");
+  if (m_bs == 0 && m_sb == 0 && mobility_big > 0 && mobility_small > 0)
+    return {{c_big / mobility_big, c_small / mobility_small}}; // uncoupled: exactly c_l / m_l
+  const double diagonal = mobility_big * mobility_small, det = diagonal - m_bs * m_sb;
+  // Relative to the diagonal: |chi| near 1 at nearly equal thicknesses amplifies the push by
+  // 1/(1 - chi^2 4 h_b h_s/(h_b + h_s)^2), a million at 1e-6.
+  if (!(std::abs(det) > 1e-6 * std::abs(diagonal)))
+    throw std::invalid_argument("the mobility matrix is singular or nearly so (a layer is "
+                                "immobile, or |mobility coupling| near 1 at nearly equal "
+                                "thicknesses): no push gives the free drift");
   return {{(c_big * mobility_small - m_bs * c_small) / det,
            (mobility_big * c_small - m_sb * c_big) / det}};
 }

@@ -58,6 +58,7 @@ struct CalibrationRun {
   std::string key;       ///< cache folder: run-<key>
   std::string source;    ///< "ran", "extended" (continued from its checkpoint) or "cached"
   double seconds = 0;    ///< wall time spent on it in this process
+  double cost = 0;       ///< wall time of the run itself (its summary.json), also when cached
   double cycles_run = 0; ///< shaking cycles run for it in this process
   std::vector<std::string> warnings; ///< from its summary.json (settling not converged, ...)
 };

@@ -155,7 +155,16 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
     if (!(product > 0) || !(t[1] > 0) || !(t[5] > 0)) return 0.0;
     return (t[2] > 0 ? 1 : -1) * std::sqrt(product / (t[1] * t[5])) * shape;
   };
-  c.mobility_coupling = estimate(chi_of);
+  // chi = sqrt(q) shape with q = m_bs m_sb / (m_bb m_ss): linear propagation through the
+  // square root fails near q = 0 (zero error where the cross terms differ in sign, an infinite
+  // one where one of them vanishes). So q, smooth in the coefficients, carries the error and
+  // chi's is half the spread of sqrt over q +- its error.
+  const Estimate q = estimate([](const std::vector<double>& t) {
+    return t[1] > 0 && t[5] > 0 ? t[2] * t[4] / (t[1] * t[5]) : 0.0;
+  });
+  auto root = [shape](double x) { return shape * std::sqrt(std::max(x, 0.0)); };
+  c.mobility_coupling =
+      Estimate{chi_of(theta), 0.5 * (root(q.value + q.error) - root(q.value - q.error)), c.runs};
   auto model_push = [&, r](const std::vector<double>& t, int layer) {
     continuum::ClosureValues v;
     v.mobility_big = t[1], v.mobility_small = t[5];

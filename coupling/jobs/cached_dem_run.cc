@@ -49,17 +49,19 @@ private:
   int saved_[2] = {-1, -1};
 };
 
-/// The warnings a finished run's summary.json lists (settling not converged, ...).
-std::vector<std::string> run_warnings(const fs::path& dir) {
-  std::vector<std::string> w;
+/// The warnings (settling not converged, ...) and the wall time a finished run's
+/// summary.json records.
+void read_run_summary(CachedDemRun& r) {
   try {
-    const io::Json j = io::read_json((dir / "summary.json").string());
+    const io::Json j = io::read_json((r.dir / "summary.json").string());
     if (j.contains("warnings") && j["warnings"].is_array())
       for (const auto& x : j["warnings"])
-        if (x.is_string()) w.push_back(x.get<std::string>());
+        if (x.is_string()) r.warnings.push_back(x.get<std::string>());
+    if (j.contains("wall_seconds") && j["wall_seconds"].contains("total") &&
+        j["wall_seconds"]["total"].is_number())
+      r.recorded_seconds = j["wall_seconds"]["total"].get<double>();
   } catch (const std::exception&) {
   }
-  return w;
 }
 
 } // namespace
@@ -122,7 +124,7 @@ CachedDemRun run_cached_dem(const std::vector<std::string>& overrides,
     r.source = "cached";
   }
   r.seconds = wall_now() - t0;
-  r.warnings = run_warnings(r.dir);
+  read_run_summary(r);
   return r;
 }
 

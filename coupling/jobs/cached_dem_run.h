@@ -14,9 +14,12 @@ namespace ratchet {
 struct CachedDemRun {
   std::string key; ///< the folder is CACHE/run-<key>
   std::filesystem::path dir;
-  std::string source;                ///< "ran", "extended" (continued) or "cached"
-  double seconds = 0;                ///< wall time spent on it in this call
-  double cycles_run = 0;             ///< shaking cycles run for it in this call
+  std::string source;    ///< "ran", "extended" (continued) or "cached"
+  double seconds = 0;    ///< wall time spent on it in this call
+  double cycles_run = 0; ///< shaking cycles run for it in this call
+  /// What the run cost, as its summary.json records it (all its parts, also when it was found
+  /// in the cache) [s on its threads].
+  double recorded_seconds = 0;
   std::vector<std::string> warnings; ///< from its summary.json (settling not converged, ...)
 };
 

@@ -76,7 +76,7 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
   CalibrationRun r;
   r.point = p;
   r.key = run.key, r.source = run.source, r.seconds = run.seconds, r.cycles_run = run.cycles_run;
-  r.warnings = run.warnings;
+  r.warnings = run.warnings, r.cost = run.recorded_seconds;
   const fs::path& dir = run.dir;
   const std::string series_file = (dir / "time_series.h5").string();
   dem::TimeSeries series =

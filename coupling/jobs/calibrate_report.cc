@@ -158,7 +158,7 @@ std::string runs_csv(const CalibrationReport& r) {
   s << "frequency,force_big,force_small,drift_big,drift_big_error,drift_small,drift_small_error,"
        "diffusion_big,diffusion_big_error,diffusion_small,diffusion_small_error,push_big,"
        "push_big_error,push_small,push_small_error,pressure,pressure_error,from_cycle,"
-       "to_cycle,source,key,seconds,warnings\n";
+       "to_cycle,source,key,seconds,cost,warnings\n";
   for (const auto& run : r.runs) {
     const auto& m = run.measured;
     s << csv_number(run.point.rpm) << "," << csv_number(run.point.force_big) << ","
@@ -167,7 +167,8 @@ std::string runs_csv(const CalibrationReport& r) {
                               &m.push_big, &m.push_small, &m.pressure})
       s << "," << csv_number(e->value) << "," << csv_number(e->error);
     s << "," << csv_number(m.from_cycle) << "," << csv_number(m.to_cycle) << "," << run.source
-      << "," << run.key << "," << csv_number(run.seconds) << "," << run.warnings.size() << "\n";
+      << "," << run.key << "," << csv_number(run.seconds) << "," << csv_number(run.cost) << ","
+      << run.warnings.size() << "\n";
   }
   return s.str();
 }
@@ -244,8 +245,9 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
   j["fluidised_from_rpm"] = {{"big", threshold(fluidised_from_rpm(r.closures, true))},
                              {"small", threshold(fluidised_from_rpm(r.closures, false))}};
   std::map<std::string, int> sources;
-  double run_seconds = 0;
-  for (const auto& run : r.runs) ++sources[run.source], run_seconds += run.seconds;
+  double run_seconds = 0, run_cost = 0;
+  for (const auto& run : r.runs)
+    ++sources[run.source], run_seconds += run.seconds, run_cost += run.cost;
   j["runs"] = {{"total", r.runs.size()},
                {"ran", sources["ran"]},
                {"extended", sources["extended"]},
@@ -256,7 +258,7 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
   for (const auto& w : warnings) run_warnings.push_back(w);
   j["warnings"] = run_warnings;
   j["ranks"] = r.ranks;
-  j["wall_seconds"] = {{"total", r.wall_seconds}, {"runs", run_seconds}};
+  j["wall_seconds"] = {{"total", r.wall_seconds}, {"runs", run_seconds}, {"run_cost", run_cost}};
   j["files"] = {"closures.csv", "calibration.csv", "runs.csv", "calibration.h5"};
   out.write("summary.json", j.dump(2) + "\n");
 }

@@ -130,12 +130,17 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   resampled.clear();
   std::vector<std::string> failures;
   for (int k = 0; k < prediction_.resamples; ++k) {
-    const ClosureRows rows =
-        resample(table_, errors_, case_.experiment.grains.density_ratio,
-                 static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
     char name[48];
     std::snprintf(name, sizeof name, "resamples/closures_%04d.csv", k);
-    out.write(name, closure_rows_csv(rows));
+    ClosureRows rows;
+    try {
+      rows = resample(table_, errors_, case_.closures.values,
+                      static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
+    } catch (const std::invalid_argument& e) { // closures the model cannot take
+      failures.push_back(std::string(name) + ": " + e.what());
+      continue;
+    }
+    out.write(name, closure_rows_csv(rows)); // a write failure fails the job
     ContinuumCase c = case_;
     c.closures.table_file = fs::absolute(out.file(name)).string();
     try {
@@ -177,7 +182,8 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   std::vector<double> best_steady, best_observed;
   for (const auto& r : resampled)
     best_steady.push_back(r.best_steady), best_observed.push_back(r.best_observed);
-  io::Json j;
+  io::Json& j = summary_;
+  j = io::Json::object();
   j["status"] = status_name(Status::completed);
   j["ratchet_version"] = kVersion;
   j["closure_table"] = table_path_;
@@ -190,7 +196,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
       {"asked", prediction_.resamples}, {"completed", resampled.size()}, {"failed", failures}};
   j["wall_seconds"] = {{"total", wall_now() - start}, {"nominal", nominal_seconds}};
   j["files"] = {"prediction.csv", "resamples/"};
-  out.write("summary.json", j.dump(2) + "\n");
+  if (write_summary_) out.write("summary.json", j.dump(2) + "\n");
 
   auto spread = [](const std::vector<double>& v) {
     if (v.size() < 2) return std::string();

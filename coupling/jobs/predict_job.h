@@ -6,6 +6,7 @@
 // the closures' errors by resampling; prediction.csv, summary.json and the resampled tables.
 
 #include "coupling/continuum_case.h"
+#include "coupling/io/json.h"
 #include "coupling/jobs/job.h"
 #include "coupling/prediction/prediction.h"
 
@@ -26,6 +27,10 @@ protected:
   PredictedCurve nominal_;
   std::vector<PredictedCurve> resampled_;
   double nominal_seconds_ = 0; ///< wall time of the nominal curve
+  io::Json summary_;           ///< what run() writes as summary.json
+  /// False: run() leaves summary.json to the caller (a verification writes it at its end, so
+  /// that a killed one does not look completed).
+  bool write_summary_ = true;
   const ContinuumCase& continuum_case() const { return case_; }
   const std::vector<double>& frequencies() const { return frequencies_; }
   const PredictionParameters& prediction() const { return prediction_; }

@@ -4,6 +4,7 @@
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
 #include "coupling/calibration/ranks.h"
+#include "coupling/continuum_run.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
 #include "coupling/io/parameter_file.h"
@@ -156,9 +157,48 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   return runs;
 }
 
+std::string VerifyJob::history_csv(const std::vector<FullRun>& runs) const {
+  // sigma_s(t), cycle by cycle: the seeds' mean of each cycle's mean (DEM) and the model's
+  // value at the cycle's end, from a model run with one output per cycle.
+  const double cycles = prediction().observation_cycles;
+  const int whole = static_cast<int>(std::floor(cycles + 1e-9));
+  std::ostringstream s;
+  s << "frequency,cycle,model_sigma,dem_sigma_mean,dem_sigma_error\n";
+  for (double n : frequencies()) {
+    ContinuumCase c = continuum_case();
+    dem::ShakingParameters shaking = c.experiment.shaking;
+    shaking.frequency_rpm = n;
+    c.time.end_time = whole * shaking.period();
+    c.time.output_interval = shaking.period();
+    c.time.steady_tolerance = 0;
+    std::vector<double> model(whole + 1, NAN);
+    if (whole > 0) {
+      const ContinuumResult r = run_continuum(c, n);
+      for (const auto& sample : r.series) {
+        const long k = std::lround(sample.time / shaking.period());
+        if (k >= 0 && k <= whole) model[k] = sample.diagnostics.segregation_index;
+      }
+    }
+    std::vector<dem::TimeSeries> series;
+    for (const auto& r : runs)
+      if (r.rpm == n)
+        series.push_back(
+            io::read_time_series_h5((r.run.dir / "time_series.h5").string(), {"cycle", "sigma_s"}));
+    for (int k = 1; k <= whole; ++k) {
+      std::vector<double> dem;
+      for (const auto& t : series) dem.push_back(t.window_mean("sigma_s", k - 1 + 1e-6, k));
+      const SeedStatistics st = seed_statistics(dem);
+      s << number(n) << "," << k << "," << number(model[k]) << "," << number(st.mean) << ","
+        << number(st.error) << "\n";
+    }
+  }
+  return s.str();
+}
+
 Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   const double start = wall_now();
   Status predicted = Status::failed;
+  write_summary_ = false; // written at the end, with the verification
   try {
     predicted = PredictJob::run(out, opt);
   } catch (const std::exception& e) {
@@ -185,6 +225,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
          "model_sigma_p16,model_sigma_p84,difference,z\n";
   std::vector<double> dem_mean, differences;
   double max_z = 0;
+  int compared = 0; ///< frequencies with a z (a scatter to compare within)
   int direction_agrees = 0;
   for (std::size_t i = 0; i < rpm.size(); ++i) {
     std::vector<double> sigma;
@@ -202,8 +243,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     const double scatter = std::hypot(dem_error, half_band);
     const double difference = model - s.mean;
     const double z = scatter > 0 ? difference / scatter : NAN;
-    if (std::isfinite(z)) max_z = std::max(max_z, std::abs(z));
-    direction_agrees += (model > 0) == (s.mean > 0);
+    if (std::isfinite(z)) max_z = std::max(max_z, std::abs(z)), ++compared;
+    direction_agrees +=
+        std::isfinite(model) && std::isfinite(s.mean) && (model > 0) == (s.mean > 0);
     dem_mean.push_back(s.mean);
     differences.push_back(difference);
     csv << number(rpm[i]) << "," << number(s.mean) << "," << number(s.error) << "," << number(s.sd)
@@ -213,14 +255,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key\n";
   double dem_seconds = 0;
   for (const auto& r : runs) {
-    // The run's own cost, from its summary (a cached run's cost was paid before).
-    double seconds = r.run.seconds;
-    try {
-      const io::Json j = io::read_json((r.run.dir / "summary.json").string());
-      if (j.contains("wall_seconds") && j["wall_seconds"].contains("total"))
-        seconds = j["wall_seconds"]["total"].get<double>();
-    } catch (const std::exception&) {
-    }
+    const double seconds = r.run.recorded_seconds; // also a cached run's cost
     dem_seconds += seconds;
     runs_csv << number(r.rpm) << "," << r.seed << "," << number(r.sigma) << "," << r.run.source
              << "," << number(seconds) << "," << number(r.run.cycles_run) << "," << r.run.key
@@ -228,12 +263,25 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   }
   out.write("verification.csv", csv.str());
   out.write("verification_runs.csv", runs_csv.str());
+  out.write("history.csv", history_csv(runs));
 
   double rms = 0;
   for (double d : differences) rms += d * d / differences.size();
   rms = std::sqrt(rms);
   const double dem_best = best_frequency(rpm, dem_mean);
-  io::Json j = io::read_json(out.file("summary.json").string());
+  // The model's whole cost: its calibration's runs (as that summary records them) and the sweep.
+  double calibration_seconds = NAN;
+  try {
+    const io::Json c =
+        io::read_json((fs::path(table_path()).parent_path() / "summary.json").string());
+    if (c.contains("wall_seconds") && c["wall_seconds"].contains("run_cost") &&
+        c["wall_seconds"]["run_cost"].is_number())
+      calibration_seconds = c["wall_seconds"]["run_cost"].get<double>();
+  } catch (const std::exception&) {
+  }
+  const double model_cost_fraction =
+      dem_seconds > 0 ? (calibration_seconds + nominal_seconds_) / dem_seconds : NAN;
+  io::Json j = summary_;
   j["verification"] = {{"seeds", seeds},
                        {"cycles", cycles},
                        {"normal_stiffness", normal_stiffness_},
@@ -243,17 +291,62 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"optimal_frequency_dem", dem_best},
                        {"optimal_frequency_model", nominal_.best_observed},
                        {"rms_difference", rms},
-                       {"max_abs_z", max_z},
+                       {"max_abs_z", compared > 0 ? max_z : NAN},
                        {"direction_agrees", direction_agrees},
                        {"frequencies", rpm.size()},
                        {"dem_seconds", dem_seconds},
                        {"model_seconds", nominal_seconds_},
                        {"speedup", nominal_seconds_ > 0 ? dem_seconds / nominal_seconds_ : NAN},
+                       {"calibration_seconds", calibration_seconds},
+                       {"model_cost_fraction", model_cost_fraction},
                        {"runs", {{"total", runs.size()}, {"ran", ran}}}};
-  j["files"] = {"prediction.csv", "resamples/", "verification.csv", "verification_runs.csv"};
+  j["files"] = {"prediction.csv",        "resamples/",  "verification.csv",
+                "verification_runs.csv", "history.csv", "report.md"};
   j["wall_seconds"]["total"] = wall_now() - start;
   j["wall_seconds"]["prediction"] = model_seconds;
   out.write("summary.json", j.dump(2) + "\n");
+  // report.md: the goals, met or not, the table and the costs.
+  {
+    auto mark = [](bool ok) { return ok ? "met" : "**missed**"; };
+    const double dn = std::abs(dem_best - nominal_.best_observed);
+    std::ostringstream md;
+    md << "# Calibrated model against full DEM\n\n"
+       << "Closure table `" << table_path() << "`; full DEM of its calibrated scene, " << seeds
+       << " seed(s) per frequency, k_n = " << number(normal_stiffness_) << ", dt = t_c/"
+       << steps_per_collision_ << ", compared at " << number(cycles)
+       << " cycles (sigma_s averaged over the last " << number(verification_.averaging_cycles)
+       << " cycle(s)). Figures: `cases/plot_verification.py` draws verification.png and "
+          "history.png here.\n\n"
+       << "| goal | measured | |\n|---|---|---|\n"
+       << "| N_opt within 5 rpm | DEM " << number(dem_best) << ", model "
+       << number(nominal_.best_observed) << " rpm | " << mark(dn <= 5) << " |\n"
+       << "| rms(model - DEM) <= 0.05 | " << number(rms) << " | " << mark(rms <= 0.05) << " |\n"
+       << "| within the error bars (max abs z <= 2) | "
+       << (compared > 0 ? number(max_z) : std::string("no scatter to compare within")) << " | "
+       << (compared > 0 ? mark(max_z <= 2) : "unknown (one seed, no resamples)") << " |\n"
+       << "| model cost <= 0.1 of full DEM | " << number(model_cost_fraction) << " | "
+       << (std::isfinite(model_cost_fraction) ? mark(model_cost_fraction <= 0.1)
+                                              : "unknown (no calibration cost recorded)")
+       << " |\n\n"
+       << "| N [rpm] | DEM sigma_s | seeds | model sigma_s | model 16-84 % | z |\n"
+       << "|---|---|---|---|---|---|\n";
+    std::istringstream rows(csv.str());
+    std::string line;
+    std::getline(rows, line);
+    while (std::getline(rows, line)) {
+      std::vector<std::string> c;
+      std::stringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
+      md << "| " << c[0] << " | " << c[1] << " +- " << c[2] << " | " << c[4] << " | " << c[5]
+         << " | " << c[6] << " - " << c[7] << " | " << c[9] << " |\n";
+    }
+    md << "\nCosts: full DEM " << number(dem_seconds)
+       << " s (all runs, wall time on their threads), model " << number(nominal_seconds_)
+       << " s for the nominal sweep, calibration " << number(calibration_seconds)
+       << " s of runs. Same sign of sigma_s at " << direction_agrees << " of " << rpm.size()
+       << " frequencies.\n";
+    out.write("report.md", md.str());
+  }
   std::printf("verification: N_opt = %.1f rpm (DEM, %d seed(s)) vs %.1f rpm (model) at %g cycles; "
               "rms(model - DEM) = %.3f, max |z| = %.1f, same direction at %d of %zu "
               "frequencies; DEM %.0f s vs model %.2f s (x %.0f)\n",

@@ -3,8 +3,8 @@
 // `ratchet verify`: the calibrated model's prediction (as `ratchet predict`) checked against
 // full DEM of the calibrated scene at the same frequencies, several seeds each, at the
 // observation time: verification.csv (DEM mean and scatter beside the model's value and band),
-// verification_runs.csv, and the comparison in summary.json. The full runs are cached like the
-// calibration's, so a rerun or a killed verification continues.
+// verification_runs.csv, history.csv (sigma_s(t) of both), and the comparison in summary.json. The
+// full runs are cached like the calibration's, so a rerun or a killed verification continues.
 
 #include "coupling/calibration/calibration_point.h"
 #include "coupling/jobs/cached_dem_run.h"
@@ -35,6 +35,8 @@ private:
   /// others' read from the cache). Progress lines on rank 0.
   std::vector<FullRun> run_dem(const JobOptions& options);
   std::vector<FullRun> run_dem_on_ranks(const JobOptions& options);
+  /// history.csv: sigma_s(t) per frequency, cycle by cycle, model against the seeds' mean.
+  std::string history_csv(const std::vector<FullRun>& runs) const;
 
   VerificationParameters verification_;
   ParameterValues scene_; ///< the calibration's parameters.prm

@@ -117,6 +117,11 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
             has(table.columns, std::string("wall_force_") + layer) &&
             has(table.columns, std::string("mobility_") + layer);
   if (!pairs) return e;
+  if (has(table.columns, "mobility_coupling") &&
+      !(has(all.columns, "cell_big_thickness") && has(all.columns, "cell_small_thickness")))
+    throw std::invalid_argument(what + ": a table with mobility_coupling needs the columns "
+                                       "cell_big_thickness and cell_small_thickness here (the "
+                                       "thicknesses its push refers to); calibrate again");
   const std::pair<const char*, const char*> extra[] = {
       {"free_drift_big", "free_drift_big_error"},
       {"free_drift_small", "free_drift_small_error"},
@@ -134,10 +139,10 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
 
 namespace {
 
-/// The closures of one row of a table (columns it lacks keep ClosureValues' defaults).
-continuum::ClosureValues row_values(const ClosureRows& t, std::size_t r, double density_ratio) {
-  continuum::ClosureValues v;
-  v.density_ratio = density_ratio;
+/// The closures of one row of a table (columns it lacks keep the case's constants).
+continuum::ClosureValues row_values(const ClosureRows& t, std::size_t r,
+                                    const continuum::ClosureValues& constants) {
+  continuum::ClosureValues v = constants;
   for (std::size_t c = 0; c < t.columns.size(); ++c)
     if (double* field = continuum::closure_value(v, t.columns[c])) *field = t.values[r][c];
   return v;
@@ -145,8 +150,9 @@ continuum::ClosureValues row_values(const ClosureRows& t, std::size_t r, double 
 
 } // namespace
 
-ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
-                     unsigned long long seed) {
+ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
+                     const continuum::ClosureValues& constants, unsigned long long seed) {
+  const double density_ratio = constants.density_ratio;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> z(0.0, 1.0);
   auto column = [](const ClosureRows& t, const std::string& name) {
@@ -174,11 +180,8 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double
     const int hb = column(errors, "cell_big_thickness"),
               hs = column(errors, "cell_small_thickness");
     const double h[2] = {hb < 0 ? 1.0 : errors.values[r][hb], hs < 0 ? 1.0 : errors.values[r][hs]};
-    continuum::ClosureValues nominal = row_values(table, r, density_ratio);
-    continuum::ClosureValues drawn = row_values(t, r, density_ratio);
-    if ((hb < 0 || hs < 0) && (nominal.mobility_coupling != 0))
-      throw std::invalid_argument("a coupled closure table needs cell_big_thickness and "
-                                  "cell_small_thickness in its calibration.csv to be resampled");
+    continuum::ClosureValues nominal = row_values(table, r, constants);
+    continuum::ClosureValues drawn = row_values(t, r, constants);
     const auto cross = nominal.cross_mobilities(h[0], h[1]);
     const double c[2] = {nominal.mobility_big * nominal.wall_force_big +
                              cross[0] * nominal.wall_force_small + errors.values[r][ec[0]] * z(rng),

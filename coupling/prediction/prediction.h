@@ -53,14 +53,15 @@ ClosureRows read_closure_rows(const std::string& path);
 /// cell_big_thickness, cell_small_thickness). Throws
 /// std::invalid_argument naming the file and what does not match.
 ClosureRows read_closure_errors(const std::string& path, const ClosureRows& table);
-/// One resample: each value plus its error times a standard normal draw, kept physical:
+/// One resample: each value plus its error times a standard normal draw, kept physical
+/// (`constants`: the case's closures, for what the table lacks, and the layers' density ratio):
 /// mobilities, remixing >= 0, and kappa_P in [0, rho_s/rho_b] (the model's limit r <= 1, as
 /// the calibration writes the table), |mobility_coupling| <= 1. When `errors` holds the free
 /// drifts (from calibration.csv), the push is f = M^-1 c from the drawn free drifts c and the
 /// drawn mobility matrix M (m_b, m_s and chi at the cell's thicknesses), nearly independent
 /// draws, as the calibration derives it.
-ClosureRows resample(const ClosureRows& table, const ClosureRows& errors, double density_ratio,
-                     unsigned long long seed);
+ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
+                     const continuum::ClosureValues& constants, unsigned long long seed);
 std::string closure_rows_csv(const ClosureRows& t);
 
 /// The q-quantile (0 <= q <= 1) of the finite values, linearly interpolated; NaN if none.

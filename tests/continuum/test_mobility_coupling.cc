@@ -160,3 +160,29 @@ TEST(MobilityCoupling, MobilitiesChangeTheTransientNotTheSteadyState) {
   EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
   EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
 }
+
+// The energy identity of the coupled scheme is not exact edge by edge where fronts form (the
+// cross term's edge-mean thicknesses differ from the upwind ones), so it is checked where it
+// is most at risk: remixing off, strong coupling, pushes that drive each layer dry at one end.
+// Every invariant of the run (volumes, h >= 0, the energy never rising between outputs beyond
+// rtol |E|) must hold, with either sign of the coupling.
+TEST(MobilityCoupling, FrontsFormWithoutBreakingAnInvariant) {
+  for (double chi : {0.9, -0.9}) {
+    ClosureValues c = coupled(chi, 0.9);
+    c.diffusion_big = c.diffusion_small = 0;
+    c.wall_force_big = 0.05, c.wall_force_small = -0.02;
+    TwoLayerModel model(20.0, 80, c);
+    Vector h = model.make_state(0.5, 0.5);
+    TimeParameters time;
+    time.end_time = 2e4, time.output_interval = 500;
+    time.relative_tolerance = 1e-6, time.absolute_tolerance = 1e-9;
+    const auto report = integrate(model, h, time);
+    double dry = 0;
+    for (unsigned int i = 0; i < model.nodes(); ++i)
+      dry += h[model.index(small_layer, i)] < 1e-6 || h[model.index(big_layer, i)] < 1e-6;
+    std::printf("chi = %+.1f: sigma_s %.4f, %g of %u nodes with a dry layer, %ld steps\n", chi,
+                model.segregation_index(h), dry, model.nodes(), report.steps);
+    EXPECT_GT(dry, 5) << "no front formed: the test checks nothing";
+    expect_invariants(report, model, h, time.relative_tolerance);
+  }
+}

@@ -41,14 +41,14 @@ TEST(Prediction, ResamplesDrawWithinTheErrorsAndStayPhysical) {
   const ClosureRows t = small_table();
   ClosureRows e = t;
   e.values = {{0, 0, 0}, {0, 0, 0}};
-  EXPECT_EQ(resample(t, e, 1.0, 1).values, t.values); // no error, no change
+  EXPECT_EQ(resample(t, e, continuum::ClosureValues{}, 1).values, t.values); // no error, no change
   // Errors far larger than the values: many draws would be negative or kappa_P > 1 (r > 1 for
   // equal densities); none is.
   e.values = {{0.01, 0.5, 0.5}, {0.01, 0.5, 0.5}};
   double sum = 0, sum2 = 0;
   const int draws = 2000;
   for (int k = 0; k < draws; ++k) {
-    const ClosureRows r = resample(t, e, 1.0, k);
+    const ClosureRows r = resample(t, e, continuum::ClosureValues{}, k);
     for (const auto& row : r.values) {
       EXPECT_GE(row[1], 0.0);
       EXPECT_GE(row[2], 0.0);
@@ -85,7 +85,7 @@ TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero
     const double c[2] = {0.6 * 0.04 + x[0] * 0.05, x[1] * 0.04 + 0.4 * 0.05};
     int checked = 0;
     for (int k = 0; k < 200; ++k) {
-      const ClosureRows r = resample(t, e, 1.0, k);
+      const ClosureRows r = resample(t, e, continuum::ClosureValues{}, k);
       const auto& v = r.values[0];
       if (!(v[2] > 0 && v[3] > 0)) continue;
       continuum::ClosureValues drawn = nominal;

@@ -47,7 +47,7 @@ int verify(const std::vector<std::string>& overrides, const fs::path& out) {
   return testing::run_job_quietly(job, overrides, out);
 }
 
-// A scene of 40 + 15 grains, half a cycle per run, 2 frequencies x 2 seeds: a few seconds.
+// A scene of 40 + 15 grains, one cycle per run, 2 frequencies x 2 seeds: a few seconds.
 TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_verify_job";
   fs::remove_all(dir);
@@ -60,7 +60,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   std::vector<std::string> o = scene;
   for (const std::string& s :
        std::vector<std::string>{"closures/source=table", "closures/table file=" + table.string(),
-                                "prediction/resamples=0", "prediction/observation cycles=0.5",
+                                "prediction/resamples=0", "prediction/observation cycles=1",
                                 "time/end time=20000", "sweep/frequencies=100, 110",
                                 "verification/seeds=2", "verification/averaging cycles=0.25",
                                 "verification/cache directory=" + (dir / "cache").string()})
@@ -98,6 +98,19 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     ++rows;
   }
   EXPECT_EQ(rows, 2);
+  // history.csv: one line per frequency and whole cycle, both curves finite.
+  std::istringstream history(read_text(dir / "out" / "history.csv"));
+  std::getline(history, line);
+  int cycles = 0;
+  while (std::getline(history, line)) {
+    double rpm, cycle, model, dem;
+    char comma;
+    std::istringstream row(line);
+    row >> rpm >> comma >> cycle >> comma >> model >> comma >> dem;
+    EXPECT_TRUE(std::isfinite(model) && std::isfinite(dem)) << line;
+    ++cycles;
+  }
+  EXPECT_EQ(cycles, 2);
 
   // A rerun finds every run and gives the same comparison.
   const std::string first = read_text(dir / "out" / "verification.csv");
