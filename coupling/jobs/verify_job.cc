@@ -299,7 +299,8 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"speedup", nominal_seconds_ > 0 ? dem_seconds / nominal_seconds_ : NAN},
                        {"calibration_seconds", calibration_seconds},
                        {"model_cost_fraction", model_cost_fraction},
-                       {"runs", {{"total", runs.size()}, {"ran", ran}}}};
+                       {"runs", {{"total", runs.size()}, {"ran", ran}}},
+                       {"ranks", ranks::size()}};
   j["files"] = {"prediction.csv",        "resamples/",  "verification.csv",
                 "verification_runs.csv", "history.csv", "report.md"};
   j["wall_seconds"]["total"] = wall_now() - start;

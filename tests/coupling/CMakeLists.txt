@@ -30,3 +30,10 @@ add_test(NAME coupling/CalibrateRanks.OneAndTwoRanksGiveTheSameTable
                  ${CMAKE_CURRENT_BINARY_DIR}/calibrate_ranks)
 set_tests_properties(coupling/CalibrateRanks.OneAndTwoRanksGiveTheSameTable
                      PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# A verification spread over two MPI ranks gives the comparison of one rank.
+add_test(NAME coupling/VerifyRanks.OneAndTwoRanksGiveTheSameComparison
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_ranks.sh $<TARGET_FILE:ratchet>
+                 ${CMAKE_CURRENT_BINARY_DIR}/verify_ranks)
+set_tests_properties(coupling/VerifyRanks.OneAndTwoRanksGiveTheSameComparison
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
