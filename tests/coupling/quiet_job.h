@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Running a job from a test as the command line would, with its terminal output swallowed.
+// Running a job from a test as the command line would, with its terminal output swallowed, and
+// reading what it wrote.
 #include "coupling/jobs/job.h"
 
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,6 +28,14 @@ inline int run_job_quietly(Job& job, const std::vector<std::string>& overrides,
   ::testing::internal::GetCapturedStdout();
   ::testing::internal::GetCapturedStderr();
   return code;
+}
+
+/// The whole of a file ("" if it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 } // namespace ratchet::testing

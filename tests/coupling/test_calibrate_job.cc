@@ -18,13 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// A scene of 120 + 44 grains in 1 section and soft, coarse short runs: seconds per run. The
 /// numbers mean nothing; the plumbing is what is tested.
 std::vector<std::string> tiny_calibration(const fs::path& cache, const std::string& rpm) {
@@ -74,14 +67,15 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "b"), 0);
   s = io::read_json((dir / "b" / "summary.json").string());
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
-  EXPECT_EQ(read_text(dir / "a" / "closures.csv"), read_text(dir / "b" / "closures.csv"));
+  EXPECT_EQ(testing::read_text(dir / "a" / "closures.csv"),
+            testing::read_text(dir / "b" / "closures.csv"));
   // A longer list: only the new frequency's runs are made.
   ASSERT_EQ(calibrate(tiny_calibration(cache, "100, 105"), dir / "c"), 0);
   s = io::read_json((dir / "c" / "summary.json").string());
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
   EXPECT_EQ(s["runs"]["ran"].get<int>(), 5);
-  const std::string c = read_text(dir / "c" / "closures.csv"),
-                    a = read_text(dir / "a" / "closures.csv");
+  const std::string c = testing::read_text(dir / "c" / "closures.csv"),
+                    a = testing::read_text(dir / "a" / "closures.csv");
   EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";
 }
 

@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
   // Mean 2, sample variance ((1)^2 + 0 + (1)^2) / 2 = 1, error 1/sqrt(3): exact.
   const SeedStatistics s = seed_statistics({1.0, 2.0, 3.0});
@@ -73,7 +66,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   EXPECT_EQ(s["verification"]["normal_stiffness"].get<double>(), 1e5); // the calibration's
 
   // verification.csv: each frequency's DEM mean is the mean of its two runs.
-  std::istringstream runs(read_text(dir / "out" / "verification_runs.csv"));
+  std::istringstream runs(testing::read_text(dir / "out" / "verification_runs.csv"));
   std::string line;
   std::getline(runs, line);
   std::map<double, std::vector<double>> sigma;
@@ -85,7 +78,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     sigma[rpm].push_back(value);
   }
   ASSERT_EQ(sigma.size(), 2u);
-  std::istringstream table_rows(read_text(dir / "out" / "verification.csv"));
+  std::istringstream table_rows(testing::read_text(dir / "out" / "verification.csv"));
   std::getline(table_rows, line);
   int rows = 0;
   while (std::getline(table_rows, line)) {
@@ -99,7 +92,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   }
   EXPECT_EQ(rows, 2);
   // history.csv: one line per frequency and whole cycle, both curves finite.
-  std::istringstream history(read_text(dir / "out" / "history.csv"));
+  std::istringstream history(testing::read_text(dir / "out" / "history.csv"));
   std::getline(history, line);
   int cycles = 0;
   while (std::getline(history, line)) {
@@ -113,9 +106,9 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   EXPECT_EQ(cycles, 2);
 
   // A rerun finds every run and gives the same comparison.
-  const std::string first = read_text(dir / "out" / "verification.csv");
+  const std::string first = testing::read_text(dir / "out" / "verification.csv");
   ASSERT_EQ(verify(o, dir / "again"), 0);
-  EXPECT_EQ(read_text(dir / "again" / "verification.csv"), first);
+  EXPECT_EQ(testing::read_text(dir / "again" / "verification.csv"), first);
   const io::Json again = io::read_json((dir / "again" / "summary.json").string());
   EXPECT_EQ(again["verification"]["runs"]["ran"].get<int>(), 0);
 
