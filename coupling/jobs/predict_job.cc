@@ -24,7 +24,7 @@ void PredictJob::declare(ParameterRegistry& r) {
   prediction_.declare(r);
 }
 
-void PredictJob::check_scene(const std::string& path) const {
+std::map<std::string, std::string> PredictJob::calibration_parameters(const std::string& path) {
   io::ParameterFile calibration;
   CalibrateJob scene;
   scene.declare(calibration);
@@ -33,10 +33,16 @@ void PredictJob::check_scene(const std::string& path) const {
   } catch (const std::exception& e) {
     throw ParameterError("the calibration's parameters " + path + " cannot be read: " + e.what());
   }
+  std::map<std::string, std::string> values;
+  for (const auto& [name, value] : calibration.values()) values[name] = value;
+  return values;
+}
+
+void PredictJob::check_scene(const std::string& path) const {
   const auto mine = definition_values(definition());
   std::string differences;
   int shown = 0;
-  for (const auto& [name, value] : calibration.values()) {
+  for (const auto& [name, value] : calibration_parameters(path)) {
     const bool scene_parameter = name.rfind("channel/", 0) == 0 || name.rfind("grains/", 0) == 0 ||
                                  name == "shaking/amplitude" ||
                                  name == "shaking/small grain diameter";

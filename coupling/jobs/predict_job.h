@@ -10,6 +10,7 @@
 #include "coupling/jobs/job.h"
 #include "coupling/prediction/prediction.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ protected:
   const std::vector<double>& frequencies() const { return frequencies_; }
   const PredictionParameters& prediction() const { return prediction_; }
   const std::string& table_path() const { return table_path_; }
+  /// Every parameter of a calibration's parameters.prm (defaults for what it does not set),
+  /// as name -> value. Throws ParameterError when it cannot be read.
+  static std::map<std::string, std::string> calibration_parameters(const std::string& path);
 
 private:
   /// The calibration's scene (parameters.prm beside the table) against this case: the channel,

@@ -7,8 +7,6 @@
 #include "coupling/continuum_run.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
-#include "coupling/io/parameter_file.h"
-#include "coupling/jobs/calibrate_job.h"
 
 #include <cmath>
 #include <cstdio>
@@ -33,17 +31,7 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
                          ": 'ratchet verify' runs the calibrated scene, but there is no "
                          "parameters.prm of its calibration beside it (" +
                          prm.string() + ")");
-  io::ParameterFile calibration;
-  CalibrateJob scene;
-  scene.declare(calibration);
-  try {
-    calibration.parse_file(prm.string());
-  } catch (const std::exception& e) {
-    throw ParameterError("the calibration's parameters " + prm.string() +
-                         " cannot be read: " + e.what());
-  }
-  scene_.clear();
-  for (const auto& [name, value] : calibration.values()) scene_[name] = value;
+  scene_ = calibration_parameters(prm.string());
   const double k = verification_.normal_stiffness;
   if (k > 0 && k < 100)
     throw ParameterError("verification/normal stiffness = " + format_number(k) +
@@ -108,7 +96,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   ranks::barrier();
   std::vector<FullRun> runs;
   for (double n : frequencies())
-    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, 0});
+    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0});
   if (talk)
     std::printf("Ratchet verify: %zu frequencies x %d seed(s) of full DEM on %d rank(s), %g "
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
@@ -120,9 +108,9 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
     r.run = run_cached_dem(
         full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_, steps_per_collision_),
         verification_.cache_directory, cycles, cached_only, label);
-    const dem::TimeSeries series =
+    r.series =
         io::read_time_series_h5((r.run.dir / "time_series.h5").string(), {"cycle", "sigma_s"});
-    r.sigma = final_segregation(series, cycles, verification_.averaging_cycles);
+    r.sigma = final_segregation(r.series, cycles, verification_.averaging_cycles);
   };
   // Round robin; then each rank reads the others' runs from the cache.
   std::vector<double> shared(3 * runs.size(), 0.0); // source code, seconds, cycles run
@@ -179,14 +167,10 @@ std::string VerifyJob::history_csv(const std::vector<FullRun>& runs) const {
         if (k >= 0 && k <= whole) model[k] = sample.diagnostics.segregation_index;
       }
     }
-    std::vector<dem::TimeSeries> series;
-    for (const auto& r : runs)
-      if (r.rpm == n)
-        series.push_back(
-            io::read_time_series_h5((r.run.dir / "time_series.h5").string(), {"cycle", "sigma_s"}));
     for (int k = 1; k <= whole; ++k) {
       std::vector<double> dem;
-      for (const auto& t : series) dem.push_back(t.window_mean("sigma_s", k - 1 + 1e-6, k));
+      for (const auto& r : runs)
+        if (r.rpm == n) dem.push_back(r.series.window_mean("sigma_s", k - 1 + 1e-6, k));
       const SeedStatistics st = seed_statistics(dem);
       s << number(n) << "," << k << "," << number(model[k]) << "," << number(st.mean) << ","
         << number(st.error) << "\n";

@@ -29,7 +29,8 @@ private:
     double rpm = 0;
     int seed = 0;
     CachedDemRun run;
-    double sigma = 0; ///< sigma_s at the observation time
+    dem::TimeSeries series; ///< its cycle and sigma_s columns
+    double sigma = 0;       ///< sigma_s at the observation time
   };
   /// The full runs, dealt round-robin to the MPI ranks; every rank returns all of them (the
   /// others' read from the cache). Progress lines on rank 0.

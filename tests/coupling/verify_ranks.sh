@@ -1,6 +1,6 @@
 #!/bin/sh
-# One rank and two MPI ranks give the same verification (issue 12): a tiny calibration, then
-# the same tiny verification with separate caches, compared byte for byte.
+# One rank and two MPI ranks give the same verification (issue 12): calibrate_ranks.sh's tiny
+# calibration, then the same tiny verification with separate caches, compared byte for byte.
 # Usage: verify_ranks.sh RATCHET WORKDIR
 set -eu
 ratchet=$1
@@ -8,17 +8,12 @@ work=$2
 rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
-set -- --quiet --force \
-  --set "grains/small count=120" --set "grains/big count=44" --set "channel/sections=1"
-"$ratchet" calibrate "$@" --output-dir calibration \
-  --set "integration/threads=1" --set "initial state/settle max time=10" \
-  --set "calibration/frequencies=100, 110" --set "calibration/body forces=0.1" \
-  --set "calibration/normal stiffness=1e4" --set "calibration/steps per collision=20" \
-  --set "calibration/transient cycles=0.25" --set "calibration/window cycles=1" \
-  --set "calibration/max window cycles=1" --set "calibration/block cycles=0.5" \
-  --set "calibration/cache directory=cache-calibration" >calibration.log 2>&1 ||
+# The calibration: that of calibrate_ranks.sh (its tiny scene, checked there too).
+"$(dirname "$0")/calibrate_ranks.sh" "$ratchet" "$work/calibrate" >calibration.log 2>&1 ||
   { cat calibration.log; exit 1; }
-set -- "$@" --closures calibration/closures.csv --set "prediction/resamples=0" \
+set -- --quiet --force \
+  --set "grains/small count=120" --set "grains/big count=44" --set "channel/sections=1" \
+  --closures calibrate/one/closures.csv --set "prediction/resamples=0" \
   --set "prediction/observation cycles=1" --set "verification/averaging cycles=0.5"
 "$ratchet" verify "$@" --output-dir one --set "verification/cache directory=cache-one" \
   >one.log 2>&1 || { cat one.log; exit 1; }
