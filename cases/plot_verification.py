@@ -3,7 +3,8 @@
 seed, and the seeds' mean with its standard error) against the calibrated model (nominal, with
 the 16-84 % band of the resampled closure tables), both optimal frequencies marked
 (verification.png); and sigma_s against cycle at each frequency, DEM against model
-(history.png, from history.csv). Writes both beside verification.csv.
+(history.png, from history.csv); and the layer thicknesses h_b(y), h_s(y) at the observation
+time, DEM against model (profiles.png, from profiles.csv). Writes them beside verification.csv.
 Usage: cases/plot_verification.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
 Exit code 0 when the figure was written, 1 when there is nothing to plot."""
 import argparse
@@ -80,10 +81,7 @@ def main():
     history = read_rows(os.path.join(args.output_dir, "history.csv")) or []
     frequencies = sorted({number(r["frequency"]) for r in history})
     if frequencies:
-        columns = min(3, len(frequencies))
-        rows_n = (len(frequencies) + columns - 1) // columns
-        fig, axes = plt.subplots(rows_n, columns, figsize=(3.2 * columns, 2.4 * rows_n),
-                                 sharex=True, sharey=True, squeeze=False)
+        fig, axes = panel_grid(len(frequencies))
         for ax, f in zip(axes.flat, frequencies):
             mine = [r for r in history if number(r["frequency"]) == f]
             cycle = [number(r["cycle"]) for r in mine]
@@ -92,21 +90,57 @@ def main():
             ax.plot(cycle, [number(r["model_sigma"]) for r in mine], "-", color="C1",
                     label="model")
             ax.plot(cycle, dem, "-", color="k", label="DEM mean")
-            if any(math.isfinite(e) for e in err):
-                lo = [d - e if math.isfinite(e) else d for d, e in zip(dem, err)]
-                hi = [d + e if math.isfinite(e) else d for d, e in zip(dem, err)]
-                ax.fill_between(cycle, lo, hi, color="0.5", alpha=0.3, linewidth=0)
+            error_band(ax, cycle, dem, err, "0.5", 0.3)
             ax.set_title(f"N = {f:g} rpm", fontsize=8)
-        for ax in axes.flat[len(frequencies):]:
-            ax.set_visible(False)
-        for ax in axes[-1]:
-            ax.set_xlabel("cycle")
-        for ax in axes[:, 0]:
-            ax.set_ylabel("σ_s")
-        axes.flat[0].legend(fontsize=7)
-        fig.tight_layout()
-        save(fig, os.path.join(args.output_dir, "history.png"))
+        finish_grid(fig, axes, len(frequencies), "cycle", "σ_s", 7,
+                    os.path.join(args.output_dir, "history.png"))
+
+    profiles = read_rows(os.path.join(args.output_dir, "profiles.csv")) or []
+    frequencies = sorted({number(r["frequency"]) for r in profiles})
+    if frequencies:
+        fig, axes = panel_grid(len(frequencies))
+        for ax, f in zip(axes.flat, frequencies):
+            mine = [r for r in profiles if number(r["frequency"]) == f]
+            y = [number(r["y"]) for r in mine]
+            for layer, colour, name in (("big", "C0", "h_b"), ("small", "C3", "h_s")):
+                ax.plot(y, [number(r[f"model_h_{layer}"]) for r in mine], "-", color=colour,
+                        label=f"{name} model")
+                dem = [number(r[f"dem_h_{layer}"]) for r in mine]
+                err = [number(r[f"dem_h_{layer}_error"]) for r in mine]
+                ax.plot(y, dem, "--", color=colour, label=f"{name} DEM")
+                error_band(ax, y, dem, err, colour, 0.2)
+            ax.set_title(f"N = {f:g} rpm", fontsize=8)
+        finish_grid(fig, axes, len(frequencies), "y [d_s]", "h [d_s]", 6,
+                    os.path.join(args.output_dir, "profiles.png"))
     return 0
+
+
+def error_band(ax, x, values, errors, colour, alpha):
+    """values +- errors shaded, where an error is known."""
+    if any(math.isfinite(e) for e in errors):
+        lo = [d - e if math.isfinite(e) else d for d, e in zip(values, errors)]
+        hi = [d + e if math.isfinite(e) else d for d, e in zip(values, errors)]
+        ax.fill_between(x, lo, hi, color=colour, alpha=alpha, linewidth=0)
+
+
+def panel_grid(count):
+    """One small panel per frequency, three to a row, shared axes."""
+    columns = min(3, count)
+    rows_n = (count + columns - 1) // columns
+    return plt.subplots(rows_n, columns, figsize=(3.2 * columns, 2.4 * rows_n), sharex=True,
+                        sharey=True, squeeze=False)
+
+
+def finish_grid(fig, axes, count, xlabel, ylabel, legend_size, out):
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel(xlabel)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(ylabel)
+    axes.flat[0].legend(fontsize=legend_size)
+    fig.tight_layout()
+    save(fig, out)
 
 
 def save(fig, out):

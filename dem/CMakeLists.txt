@@ -11,6 +11,7 @@ set(dem_sources
   grain_store.cc
   initial_state.cc
   interfacial_pressure.cc
+  layer_profile.cc
   packed_state.cc
   pair_forces.cc
   run.cc

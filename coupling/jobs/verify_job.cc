@@ -96,7 +96,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   ranks::barrier();
   std::vector<FullRun> runs;
   for (double n : frequencies())
-    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0});
+    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0});
   if (talk)
     std::printf("Ratchet verify: %zu frequencies x %d seed(s) of full DEM on %d rank(s), %g "
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
@@ -108,9 +108,12 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
     r.run = run_cached_dem(
         full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_, steps_per_collision_),
         verification_.cache_directory, cycles, cached_only, label);
-    r.series =
-        io::read_time_series_h5((r.run.dir / "time_series.h5").string(), {"cycle", "sigma_s"});
-    r.sigma = final_segregation(r.series, cycles, verification_.averaging_cycles);
+    r.series = io::read_time_series_h5((r.run.dir / "time_series.h5").string(),
+                                       {"cycle", "sigma_s", "small_centroid", "big_centroid"});
+    const double averaging = verification_.averaging_cycles;
+    r.sigma = final_value(r.series, "sigma_s", cycles, averaging);
+    r.small_centroid = final_value(r.series, "small_centroid", cycles, averaging);
+    r.big_centroid = final_value(r.series, "big_centroid", cycles, averaging);
   };
   // Round robin; then each rank reads the others' runs from the cache.
   std::vector<double> shared(3 * runs.size(), 0.0); // source code, seconds, cycles run
@@ -179,6 +182,41 @@ std::string VerifyJob::history_csv(const std::vector<FullRun>& runs) const {
   return s.str();
 }
 
+std::string VerifyJob::profiles_csv(const std::vector<FullRun>& runs, std::vector<double>& rms_big,
+                                    std::vector<double>& rms_small) const {
+  std::ostringstream s;
+  s << "frequency,y,width,model_h_big,model_h_small,dem_h_big,dem_h_big_error,dem_h_small,"
+       "dem_h_small_error\n";
+  for (const PredictedPoint& p : nominal_.points) {
+    Experiment e = continuum_case().experiment;
+    e.shaking.frequency_rpm = p.rpm;
+    const LayerProfile& model = p.observed_profile;
+    std::vector<dem::LayerProfile> dem;
+    for (const auto& r : runs)
+      if (r.rpm == p.rpm && !model.y.empty())
+        dem.push_back(final_layer_profile((r.run.dir / "checkpoint.bin").string(), e, model.y,
+                                          verification_.profile_kernel_width,
+                                          prediction().observation_cycles));
+    double sum_big = 0, sum_small = 0;
+    for (std::size_t k = 0; k < model.y.size(); ++k) {
+      std::vector<double> big, small;
+      for (const auto& d : dem)
+        big.push_back(d.line_big[k] / model.width[k]),
+            small.push_back(d.line_small[k] / model.width[k]);
+      const SeedStatistics b = seed_statistics(big), m = seed_statistics(small);
+      sum_big += std::pow(model.h_big[k] - b.mean, 2);
+      sum_small += std::pow(model.h_small[k] - m.mean, 2);
+      s << number(p.rpm) << "," << number(model.y[k]) << "," << number(model.width[k]) << ","
+        << number(model.h_big[k]) << "," << number(model.h_small[k]) << "," << number(b.mean) << ","
+        << number(b.error) << "," << number(m.mean) << "," << number(m.error) << "\n";
+    }
+    const double n = static_cast<double>(model.y.size());
+    rms_big.push_back(n > 0 ? std::sqrt(sum_big / n) : NAN);
+    rms_small.push_back(n > 0 ? std::sqrt(sum_small / n) : NAN);
+  }
+  return s.str();
+}
+
 Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   const double start = wall_now();
   Status predicted = Status::failed;
@@ -203,19 +241,31 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   int ran = 0;
   for (const auto& r : runs) ran += r.run.source != "cached";
 
-  // Per frequency: the seeds' statistics beside the model's value and its resampled band.
+  std::vector<double> rms_big, rms_small;
+  const std::string profiles = profiles_csv(runs, rms_big, rms_small);
+
+  // Per frequency: the seeds' statistics beside the model's value and its resampled band,
+  // then the centroids and the profiles' differences.
   std::ostringstream csv, runs_csv;
   csv << "frequency,dem_sigma_mean,dem_sigma_error,dem_sigma_sd,seeds,model_sigma,"
-         "model_sigma_p16,model_sigma_p84,difference,z\n";
+         "model_sigma_p16,model_sigma_p84,difference,z,dem_small_centroid,"
+         "dem_small_centroid_error,model_small_centroid,dem_big_centroid,dem_big_centroid_error,"
+         "model_big_centroid,profile_rms_big,profile_rms_small\n";
   std::vector<double> dem_mean, differences;
   double max_z = 0;
   int compared = 0; ///< frequencies with a z (a scatter to compare within)
   int direction_agrees = 0;
   for (std::size_t i = 0; i < rpm.size(); ++i) {
-    std::vector<double> sigma;
+    std::vector<double> sigma, small_centroid, big_centroid;
     for (const auto& r : runs)
-      if (r.rpm == rpm[i]) sigma.push_back(r.sigma);
+      if (r.rpm == rpm[i]) {
+        sigma.push_back(r.sigma);
+        small_centroid.push_back(r.small_centroid);
+        big_centroid.push_back(r.big_centroid);
+      }
     const SeedStatistics s = seed_statistics(sigma);
+    const SeedStatistics ys = seed_statistics(small_centroid), yb = seed_statistics(big_centroid);
+    const LayerProfile& profile = nominal_.points[i].observed_profile;
     const double model = nominal_.points[i].sigma_observed;
     std::vector<double> band;
     for (const auto& c : resampled_) band.push_back(c.points[i].sigma_observed);
@@ -234,7 +284,12 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     differences.push_back(difference);
     csv << number(rpm[i]) << "," << number(s.mean) << "," << number(s.error) << "," << number(s.sd)
         << "," << s.seeds << "," << number(model) << "," << number(p16) << "," << number(p84) << ","
-        << number(difference) << "," << number(z) << "\n";
+        << number(difference) << "," << number(z) << "," << number(ys.mean) << ","
+        << number(ys.error) << ","
+        << number(profile_centroid(profile.y, profile.h_small, profile.width)) << ","
+        << number(yb.mean) << "," << number(yb.error) << ","
+        << number(profile_centroid(profile.y, profile.h_big, profile.width)) << ","
+        << number(rms_big[i]) << "," << number(rms_small[i]) << "\n";
   }
   runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key\n";
   double dem_seconds = 0;
@@ -248,6 +303,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   out.write("verification.csv", csv.str());
   out.write("verification_runs.csv", runs_csv.str());
   out.write("history.csv", history_csv(runs));
+  out.write("profiles.csv", profiles);
 
   double rms = 0;
   for (double d : differences) rms += d * d / differences.size();
@@ -285,8 +341,8 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"model_cost_fraction", model_cost_fraction},
                        {"runs", {{"total", runs.size()}, {"ran", ran}}},
                        {"ranks", ranks::size()}};
-  j["files"] = {"prediction.csv",        "resamples/",  "verification.csv",
-                "verification_runs.csv", "history.csv", "report.md"};
+  j["files"] = {"prediction.csv", "resamples/",   "verification.csv", "verification_runs.csv",
+                "history.csv",    "profiles.csv", "report.md"};
   j["wall_seconds"]["total"] = wall_now() - start;
   j["wall_seconds"]["prediction"] = model_seconds;
   out.write("summary.json", j.dump(2) + "\n");
@@ -315,16 +371,31 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
        << " |\n\n"
        << "| N [rpm] | DEM sigma_s | seeds | model sigma_s | model 16-84 % | z |\n"
        << "|---|---|---|---|---|---|\n";
-    std::istringstream rows(csv.str());
-    std::string line;
-    std::getline(rows, line);
-    while (std::getline(rows, line)) {
-      std::vector<std::string> c;
-      std::stringstream cells(line);
-      for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
+    // The rows of verification.csv, as cells.
+    std::vector<std::vector<std::string>> table;
+    {
+      std::istringstream rows(csv.str());
+      std::string line;
+      std::getline(rows, line);
+      while (std::getline(rows, line)) {
+        std::stringstream cells(line);
+        table.emplace_back();
+        for (std::string cell; std::getline(cells, cell, ',');) table.back().push_back(cell);
+      }
+    }
+    for (const auto& c : table)
       md << "| " << c[0] << " | " << c[1] << " +- " << c[2] << " | " << c[4] << " | " << c[5]
          << " | " << c[6] << " - " << c[7] << " | " << c[9] << " |\n";
-    }
+    md << "\nCentroids [d_s] (DEM: the seeds' mean over the last averaging window; model: of "
+          "its h profiles) and the rms difference of the layer profiles h_l(y) [d_s] (DEM: the "
+          "final checkpoints coarse-grained with a Gaussian of "
+       << number(verification_.profile_kernel_width)
+       << " d_s; profiles.csv):\n\n"
+          "| N [rpm] | y_s^c DEM | y_s^c model | y_b^c DEM | y_b^c model | rms h_s | rms h_b |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (const auto& c : table)
+      md << "| " << c[0] << " | " << c[10] << " +- " << c[11] << " | " << c[12] << " | " << c[13]
+         << " +- " << c[14] << " | " << c[15] << " | " << c[17] << " | " << c[16] << " |\n";
     md << "\nCosts: full DEM " << number(dem_seconds)
        << " s (all runs, wall time on their threads), model " << number(nominal_seconds_)
        << " s for the nominal sweep, calibration " << number(calibration_seconds)

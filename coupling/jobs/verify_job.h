@@ -29,8 +29,9 @@ private:
     double rpm = 0;
     int seed = 0;
     CachedDemRun run;
-    dem::TimeSeries series; ///< its cycle and sigma_s columns
-    double sigma = 0;       ///< sigma_s at the observation time
+    dem::TimeSeries series;                      ///< its cycle, sigma_s and centroid columns
+    double sigma = 0;                            ///< sigma_s at the observation time
+    double small_centroid = 0, big_centroid = 0; ///< y_s^c, y_b^c there
   };
   /// The full runs, dealt round-robin to the MPI ranks; every rank returns all of them (the
   /// others' read from the cache). Progress lines on rank 0.
@@ -38,6 +39,12 @@ private:
   std::vector<FullRun> run_dem_on_ranks(const JobOptions& options);
   /// history.csv: sigma_s(t) per frequency, cycle by cycle, model against the seeds' mean.
   std::string history_csv(const std::vector<FullRun>& runs) const;
+  /// profiles.csv: h_b(y), h_s(y) per frequency at the observation time, the model's against
+  /// the seeds' mean (each run's final checkpoint, coarse-grained at the model's nodes: its
+  /// grain volume per length over the model's width, the model's own definition of h), and
+  /// each frequency's rms difference per layer [d_s] (NaN where there is no profile).
+  std::string profiles_csv(const std::vector<FullRun>& runs, std::vector<double>& rms_big,
+                           std::vector<double>& rms_small) const;
 
   VerificationParameters verification_;
   ParameterValues scene_; ///< the calibration's parameters.prm

@@ -267,13 +267,18 @@ PredictedCurve predict_curve(const ContinuumCase& c, const std::vector<double>& 
     const double t = observation_cycles * shaking.period();
     if (p.steady && t >= r.report.time) {
       p.sigma_observed = p.sigma_steady; // after the steady stop nothing changes
+      p.observed_profile = r.profile;
     } else {
       // A second run that ends exactly at t_obs (no steady stop, one output).
       ContinuumCase to_t = c;
       to_t.time.end_time = t;
       to_t.time.output_interval = t;
       to_t.time.steady_tolerance = 0;
-      p.sigma_observed = t > 0 ? run_continuum(to_t, rpm).final.segregation_index : 0.0;
+      if (t > 0) {
+        ContinuumResult observed = run_continuum(to_t, rpm);
+        p.sigma_observed = observed.final.segregation_index;
+        p.observed_profile = std::move(observed.profile);
+      }
     }
     curve.points.push_back(p);
     steady.push_back(std::isfinite(p.sigma_steady) ? p.sigma_steady : -1.0);

@@ -8,6 +8,7 @@
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/continuum_case.h"
+#include "coupling/continuum_run.h"
 
 #include <functional>
 #include <string>
@@ -30,6 +31,7 @@ struct PredictedPoint {
   std::vector<double> shift_steady;            ///< ybar_s(psi) at steady state
   double pressure_gradient = 0, kappa = 0;     ///< P', kappa at steady state
   bool steady = false;
+  LayerProfile observed_profile; ///< h_b(y), h_s(y) at t_obs
 };
 
 struct PredictedCurve {

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/verification/verification.h"
 
+#include "coupling/base/units.h"
+#include "dem/checkpoint.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -22,6 +25,11 @@ void VerificationParameters::declare(ParameterRegistry& r) {
   r.add("averaging cycles", averaging_cycles, "cycles", 0.05, 100,
         "sigma_s of a run is its mean over this many cycles before prediction/observation "
         "cycles (it oscillates within a cycle as the bed sloshes).");
+  r.add("profile kernel width", profile_kernel_width, "d_s", 0.1, 100,
+        "Standard deviation of the Gaussian that coarse-grains the DEM's layer thicknesses "
+        "h_b(y), h_s(y) along the axis (profiles.csv): wider than a big grain, so that one "
+        "snapshot's graininess averages out, narrower than a section, so that the profile's "
+        "shape stays. At most half the channel length.");
   r.add_text("cache directory", cache_directory,
              "Folder of the full runs, one per frequency and seed, named by a hash of its "
              "parameters: a rerun finds them, a killed verification continues them.");
@@ -58,12 +66,48 @@ std::vector<std::string> full_run_overrides(const ParameterValues& scene, double
   return o;
 }
 
-double final_segregation(const dem::TimeSeries& series, double end_cycle, double averaging) {
-  const double v = series.window_mean("sigma_s", end_cycle - averaging, end_cycle + 1e-6);
+double final_value(const dem::TimeSeries& series, const std::string& column, double end_cycle,
+                   double averaging) {
+  const double v = series.window_mean(column, end_cycle - averaging, end_cycle + 1e-6);
   if (!std::isfinite(v))
-    throw std::runtime_error("the run's time series has no sigma_s in cycles [" +
+    throw std::runtime_error("the run's time series has no " + column + " in cycles [" +
                              number(end_cycle - averaging) + ", " + number(end_cycle) + "]");
   return v;
+}
+
+dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const Experiment& e,
+                                      const std::vector<double>& y, double kernel_width,
+                                      double end_cycle) {
+  const dem::Checkpoint c = dem::read_checkpoint(checkpoint_path);
+  // Compared in steps, as the run counts them (the final checkpoint lies within half a step
+  // of the run's end).
+  const double omega = e.shaking.omega();
+  const auto end_step = std::llround(end_cycle * 2 * units::pi / omega / c.dt);
+  if (end_step != static_cast<long long>(c.run.shaking_step))
+    throw std::runtime_error("checkpoint " + checkpoint_path + " lies at cycle " +
+                             number(c.run.shaking_step * c.dt * omega / (2 * units::pi)) +
+                             ", not at the run's end, cycle " + number(end_cycle));
+  const dem::ChannelGeometry geometry(e.channel);
+  try {
+    return dem::measure_layer_profile(c.grains, e.grains, geometry, y, kernel_width);
+  } catch (const std::invalid_argument& x) {
+    throw std::runtime_error("the layer profile of " + checkpoint_path +
+                             " (verification/profile "
+                             "kernel width = " +
+                             number(kernel_width) + "): " + x.what());
+  }
+}
+
+double profile_centroid(const std::vector<double>& y, const std::vector<double>& h,
+                        const std::vector<double>& width) {
+  double moment = 0, volume = 0;
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    const double dy = y[k] - y[k - 1];
+    const double a = h[k - 1] * width[k - 1], b = h[k] * width[k];
+    volume += 0.5 * (a + b) * dy;
+    moment += 0.5 * (a * y[k - 1] + b * y[k]) * dy;
+  }
+  return volume > 0 ? moment / volume : std::numeric_limits<double>::quiet_NaN();
 }
 
 SeedStatistics seed_statistics(const std::vector<double>& values) {

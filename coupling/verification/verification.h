@@ -6,6 +6,8 @@
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/calibration/calibration_point.h"
+#include "coupling/experiment.h"
+#include "dem/layer_profile.h"
 #include "dem/run.h"
 
 #include <string>
@@ -14,10 +16,11 @@
 namespace ratchet {
 
 struct VerificationParameters {
-  int seeds = 2;               ///< full runs per frequency (initial state/seed = 1 ... seeds)
-  double normal_stiffness = 0; ///< k_n of the runs; 0: the calibration's
-  int steps_per_collision = 0; ///< dt = t_c / this; 0: the calibration's
-  double averaging_cycles = 1; ///< sigma_s averaged over the last this many cycles
+  int seeds = 2;                   ///< full runs per frequency (initial state/seed = 1 ... seeds)
+  double normal_stiffness = 0;     ///< k_n of the runs; 0: the calibration's
+  int steps_per_collision = 0;     ///< dt = t_c / this; 0: the calibration's
+  double averaging_cycles = 1;     ///< sigma_s averaged over the last this many cycles
+  double profile_kernel_width = 2; ///< [d_s], of the DEM's layer profiles
   std::string cache_directory = "ratchet-verification-cache";
   void declare(ParameterRegistry& r);
 };
@@ -30,10 +33,25 @@ std::vector<std::string> full_run_overrides(const ParameterValues& scene, double
                                             double cycles, double normal_stiffness,
                                             int steps_per_collision);
 
-/// sigma_s of a run at `end_cycle`: the mean over its samples in the last `averaging` cycles
-/// (the bed sloshes, so sigma_s oscillates within a cycle). Throws std::runtime_error when the
-/// series has no sigma_s there.
-double final_segregation(const dem::TimeSeries& series, double end_cycle, double averaging);
+/// A column of a run's time series at `end_cycle` (sigma_s, a centroid): the mean over its
+/// samples in the last `averaging` cycles (the bed sloshes, so they oscillate within a cycle).
+/// Throws std::runtime_error when the series has no such value there.
+double final_value(const dem::TimeSeries& series, const std::string& column, double end_cycle,
+                   double averaging);
+
+/// The layer profiles of a run's bed at `end_cycle` (h_l(y) and the volume per length
+/// lambda_l(y), which over a model's width W(y) gives the model's h), from the checkpoint a
+/// finished run leaves where it ends (`e`: the run's grains, channel and frequency;
+/// dem/layer_profile.h, kernel of standard deviation
+/// `kernel_width`), at the positions y. A snapshot: the axial positions change little within a
+/// cycle. Throws std::runtime_error when the checkpoint cannot be read or lies elsewhere.
+dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const Experiment& e,
+                                      const std::vector<double>& y, double kernel_width,
+                                      double end_cycle);
+
+/// The centroid int y h W dy / int h W dy of a sampled profile (trapezoid rule), W the width.
+double profile_centroid(const std::vector<double>& y, const std::vector<double>& h,
+                        const std::vector<double>& width);
 
 /// Mean, sample standard deviation and standard error of the mean of the seeds' values (sd and
 /// error NaN for one seed).

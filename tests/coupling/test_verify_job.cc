@@ -12,12 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <map>
 #include <sstream>
 
 namespace ratchet {
 namespace {
 
 namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
 
 TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
   // Mean 2, sample variance ((1)^2 + 0 + (1)^2) / 2 = 1, error 1/sqrt(3): exact.
@@ -31,8 +33,8 @@ TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
   dem::TimeSeries t;
   t.columns = {"cycle", "sigma_s"};
   for (double c = 0; c <= 10.01; c += 0.5) t.rows.push_back({c, c});
-  EXPECT_NEAR(final_segregation(t, 10, 1), 9.5, 1e-12);
-  EXPECT_THROW(final_segregation(t, 30, 1), std::runtime_error);
+  EXPECT_NEAR(final_value(t, "sigma_s", 10, 1), 9.5, 1e-12);
+  EXPECT_THROW(final_value(t, "sigma_s", 30, 1), std::runtime_error);
 }
 
 int verify(const std::vector<std::string>& overrides, const fs::path& out) {
@@ -51,12 +53,12 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     prm << "subsection grains\n  set small count = 40\n  set big count = 15\nend\n";
   }
   std::vector<std::string> o = scene;
-  for (const std::string& s :
-       std::vector<std::string>{"closures/source=table", "closures/table file=" + table.string(),
-                                "prediction/resamples=0", "prediction/observation cycles=1",
-                                "time/end time=20000", "sweep/frequencies=100, 110",
-                                "verification/seeds=2", "verification/averaging cycles=0.25",
-                                "verification/cache directory=" + (dir / "cache").string()})
+  for (const std::string& s : std::vector<std::string>{
+           "closures/source=table", "closures/table file=" + table.string(),
+           "prediction/resamples=0", "prediction/observation cycles=1", "time/end time=20000",
+           "sweep/frequencies=100, 110", "verification/seeds=2",
+           "verification/averaging cycles=0.25", "model/cells per section=40",
+           "verification/cache directory=" + (dir / "cache").string()})
     o.push_back(s);
   ASSERT_EQ(verify(o, dir / "out"), 0);
   const io::Json s = io::read_json((dir / "out" / "summary.json").string());
@@ -104,6 +106,42 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     ++cycles;
   }
   EXPECT_EQ(cycles, 2);
+  // profiles.csv: at each frequency the DEM's and the model's h_l(y) hold the same grain
+  // volume, n_l pi d_l^3 / 6: int h W dy by the trapezoid rule on the model's nodes, exact for
+  // the model's P1 field with constant W, and for the DEM's Gaussian-smoothed one within
+  // (dy / w)^2 / 12 relative (dy <= 0.5 d_s, kernel w = 2 d_s: 5e-3; checked to 1e-2).
+  {
+    std::istringstream p(testing::read_text(dir / "out" / "profiles.csv"));
+    std::getline(p, line);
+    std::map<double, std::vector<std::vector<double>>> by_rpm;
+    while (std::getline(p, line)) {
+      std::vector<double> v;
+      std::stringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+      ASSERT_EQ(v.size(), 9u) << line;
+      by_rpm[v[0]].push_back(v);
+    }
+    ASSERT_EQ(by_rpm.size(), 2u);
+    const double volume[2] = {15 * kPi / 6 * std::pow(1.4, 3), 40 * kPi / 6}; // big, small
+    for (const auto& [rpm, rows] : by_rpm) {
+      ASSERT_GT(rows.size(), 10u);
+      double model[2] = {0, 0}, dem[2] = {0, 0};
+      for (std::size_t k = 1; k < rows.size(); ++k) {
+        const double dy = rows[k][1] - rows[k - 1][1];
+        EXPECT_GT(dy, 0);
+        EXPECT_LE(dy, 0.5);
+        for (int l = 0; l < 2; ++l) {
+          const int m = 3 + l, d = 5 + 2 * l; // model_h_big/small, dem_h_big/small
+          model[l] += 0.5 * dy * (rows[k][m] * rows[k][2] + rows[k - 1][m] * rows[k - 1][2]);
+          dem[l] += 0.5 * dy * (rows[k][d] * rows[k][2] + rows[k - 1][d] * rows[k - 1][2]);
+        }
+      }
+      for (int l = 0; l < 2; ++l) {
+        EXPECT_NEAR(model[l], volume[l], 1e-6 * volume[l]) << rpm << " rpm, layer " << l;
+        EXPECT_NEAR(dem[l], volume[l], 1e-2 * volume[l]) << rpm << " rpm, layer " << l;
+      }
+    }
+  }
 
   // A rerun finds every run and gives the same comparison.
   const std::string first = testing::read_text(dir / "out" / "verification.csv");

@@ -8,7 +8,7 @@ ratchet_add_tests(dem_verification_tests LABEL verification LIBS ratchet_dem
 
 # Diagnostics on constructed states, and the CSV initial state.
 ratchet_add_tests(dem_diagnostics_tests LABEL unit LIBS ratchet_dem
-  SOURCES test_diagnostics.cc test_csv_state.cc)
+  SOURCES test_diagnostics.cc test_csv_state.cc test_layer_profile.cc)
 # Single-grain impacts on vertical, slanted and end walls against the closed forms.
 ratchet_add_tests(dem_wall_impact_tests LABEL verification LIBS ratchet_dem Eigen3::Eigen
   SOURCES test_wall_impacts.cc)
