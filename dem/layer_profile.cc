@@ -12,9 +12,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// The kernel at y of a grain at y_grain, with its images: mirrored at y = 0 and y = L (closed)
-/// or shifted by L (periodic). Two images each side cover kernel widths up to L / 2 to far below
-/// round-off (the next image lies over 4 widths away).
+/// The kernel at y of a grain at y_grain, with its images: mirrored at y = 0 and y = L (closed,
+/// two each side) or shifted by L (periodic, three each side). The first image left out lies at
+/// least 4L (closed) or 3L (periodic) away, so at the widest kernel allowed, w = L/2, it weighs
+/// exp(-18) = 2e-8 of the peak or less.
 class AxialKernel {
 public:
   AxialKernel(double length, double width, bool periodic)
@@ -22,12 +23,11 @@ public:
 
   double operator()(double y, double y_grain) const {
     double sum = 0;
-    for (int k = -2; k <= 2; ++k) {
-      if (periodic_) {
-        sum += gauss(y - (y_grain + k * length_));
-      } else {
+    if (periodic_) {
+      for (int k = -3; k <= 3; ++k) sum += gauss(y - (y_grain + k * length_));
+    } else {
+      for (int k = -2; k <= 2; ++k)
         sum += gauss(y - (y_grain + 2 * k * length_)) + gauss(y - (-y_grain + 2 * k * length_));
-      }
     }
     return sum;
   }

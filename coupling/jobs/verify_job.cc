@@ -37,6 +37,11 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
     throw ParameterError("verification/normal stiffness = " + format_number(k) +
                          ": allowed 0 (the calibration's) or [100, 1e9]");
   normal_stiffness_ = k > 0 ? k : std::stod(scene_.at("calibration/normal stiffness"));
+  const double length = continuum_case().profile().length;
+  if (verification_.profile_kernel_width > 0.5 * length)
+    throw ParameterError(
+        "verification/profile kernel width = " + format_number(verification_.profile_kernel_width) +
+        " d_s: allowed (0, L_t/2 = " + format_number(0.5 * length) + "] d_s");
   steps_per_collision_ = verification_.steps_per_collision > 0
                              ? verification_.steps_per_collision
                              : std::stoi(scene_.at("calibration/steps per collision"));
@@ -186,29 +191,42 @@ std::string VerifyJob::profiles_csv(const std::vector<FullRun>& runs, std::vecto
                                     std::vector<double>& rms_small) const {
   std::ostringstream s;
   s << "frequency,y,width,model_h_big,model_h_small,dem_h_big,dem_h_big_error,dem_h_small,"
-       "dem_h_small_error\n";
+       "dem_h_small_error,dem_local_h_big,dem_local_h_small\n";
   for (const PredictedPoint& p : nominal_.points) {
     Experiment e = continuum_case().experiment;
     e.shaking.frequency_rpm = p.rpm;
     const LayerProfile& model = p.observed_profile;
     std::vector<dem::LayerProfile> dem;
-    for (const auto& r : runs)
-      if (r.rpm == p.rpm && !model.y.empty())
+    for (const auto& r : runs) {
+      if (r.rpm != p.rpm || model.y.empty()) continue;
+      // A cached run longer than the observation time (the cache reuses it) has its final
+      // checkpoint elsewhere: its sigma_s still counts, its profile is left out.
+      try {
         dem.push_back(final_layer_profile((r.run.dir / "checkpoint.bin").string(), e, model.y,
                                           verification_.profile_kernel_width,
                                           prediction().observation_cycles));
+      } catch (const std::runtime_error& x) {
+        std::fprintf(stderr, "ratchet: note: no layer profile of the run at %g rpm, seed %d: %s\n",
+                     r.rpm, r.seed, printable_line(x.what()).c_str());
+      }
+    }
     double sum_big = 0, sum_small = 0;
     for (std::size_t k = 0; k < model.y.size(); ++k) {
-      std::vector<double> big, small;
-      for (const auto& d : dem)
-        big.push_back(d.line_big[k] / model.width[k]),
-            small.push_back(d.line_small[k] / model.width[k]);
+      std::vector<double> big, small, local_big, local_small;
+      for (const auto& d : dem) {
+        big.push_back(d.line_big[k] / model.width[k]);
+        small.push_back(d.line_small[k] / model.width[k]);
+        local_big.push_back(d.h_big[k]);
+        local_small.push_back(d.h_small[k]);
+      }
       const SeedStatistics b = seed_statistics(big), m = seed_statistics(small);
       sum_big += std::pow(model.h_big[k] - b.mean, 2);
       sum_small += std::pow(model.h_small[k] - m.mean, 2);
       s << number(p.rpm) << "," << number(model.y[k]) << "," << number(model.width[k]) << ","
         << number(model.h_big[k]) << "," << number(model.h_small[k]) << "," << number(b.mean) << ","
-        << number(b.error) << "," << number(m.mean) << "," << number(m.error) << "\n";
+        << number(b.error) << "," << number(m.mean) << "," << number(m.error) << ","
+        << number(seed_statistics(local_big).mean) << ","
+        << number(seed_statistics(local_small).mean) << "\n";
     }
     const double n = static_cast<double>(model.y.size());
     rms_big.push_back(n > 0 ? std::sqrt(sum_big / n) : NAN);

@@ -41,7 +41,8 @@ private:
   std::string history_csv(const std::vector<FullRun>& runs) const;
   /// profiles.csv: h_b(y), h_s(y) per frequency at the observation time, the model's against
   /// the seeds' mean (each run's final checkpoint, coarse-grained at the model's nodes: its
-  /// grain volume per length over the model's width, the model's own definition of h), and
+  /// grain volume per length over the model's width, the model's own definition of h; and the
+  /// DEM's local thickness, volume over the kernel-weighted base area), and
   /// each frequency's rms difference per layer [d_s] (NaN where there is no profile).
   std::string profiles_csv(const std::vector<FullRun>& runs, std::vector<double>& rms_big,
                            std::vector<double>& rms_small) const;

@@ -118,7 +118,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
       std::vector<double> v;
       std::stringstream cells(line);
       for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
-      ASSERT_EQ(v.size(), 9u) << line;
+      ASSERT_EQ(v.size(), 11u) << line;
       by_rpm[v[0]].push_back(v);
     }
     ASSERT_EQ(by_rpm.size(), 2u);

@@ -10,9 +10,9 @@
 // one grain's profile matches the closed form to 1e-12 relative. In a sawtooth channel the
 // width jumps at the steps and kinks along the slants: the midpoint rule then errs by about
 // (dy/w)^2 / 24 = 4e-4 relative where a jump lies inside the kernel; the checks use 2e-3. The
-// grains of a uniform bed sit at the quantiles of the base area, 0.005 d_s apart against a kernel
-// of 1 d_s, which adds (0.005)^2 / 24 ~ 1e-6. Integrals of h over y are trapezoid sums on a
-// grid of 0.02 d_s: error (0.02 / w)^2 / 12 * int |h''| ~ 1e-4 relative; checked to 1e-3.
+// grains of a uniform bed sit at the quantiles of the base area, 0.005-0.026 d_s apart against a
+// kernel of 1 d_s, which adds at most (0.026)^2 / 24 ~ 3e-5. Integrals of h over y are trapezoid
+// sums on a grid of 0.02 d_s: error (0.02 / w)^2 / 12 * int |h''| ~ 1e-4 relative; checked to 1e-3.
 #include "dem/layer_profile.h"
 
 #include <cmath>
