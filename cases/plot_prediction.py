@@ -6,23 +6,12 @@ prediction.csv.
 Usage: cases/plot_prediction.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
 Exit code 0 when the figure was written, 1 when there is nothing to plot."""
 import argparse
-import csv
 import json
 import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
+from plot_support import number, plt, read_rows, save
 
 
 def main():
@@ -30,11 +19,10 @@ def main():
     parser.add_argument("output_dir")
     args = parser.parse_args()
     path = os.path.join(args.output_dir, "prediction.csv")
-    if not os.path.exists(path):
+    rows = read_rows(path)
+    if rows is None:
         print(f"{path}: missing, nothing to plot")
         return 1
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
     if not rows:
         print(f"{path}: no rows, nothing to plot")
         return 1
@@ -73,9 +61,7 @@ def main():
     bottom.set_xlabel("shaking frequency N [rpm]")
     fig.tight_layout()
     out = os.path.join(args.output_dir, "prediction.png")
-    fig.savefig(out + ".tmp.png", dpi=120)
-    os.replace(out + ".tmp.png", out)
-    print(f"wrote {out}")
+    print(f"wrote {save(fig, out)}")
     return 0
 
 

@@ -18,18 +18,7 @@ import json
 import math
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def number(text):
-    """A cell as a float; NaN for an empty, null or unreadable cell."""
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
+from plot_support import number, plt, save
 
 
 def read_csv(path, skipped):
@@ -124,8 +113,7 @@ def plot_segregation(out, ts, window, skipped):
         skipped.append("segregation.png: none of its columns has a value")
         return False
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "segregation.png"), dpi=120)
-    plt.close(fig)
+    save(fig, os.path.join(out, "segregation.png"))
     return True
 
 
@@ -163,8 +151,7 @@ def plot_columns(out, ts, window, keys, labels, name, skipped):
         ax.set_xlabel("cycle")
         ax.set_ylabel(label)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, name), dpi=120)
-    plt.close(fig)
+    save(fig, os.path.join(out, name))
     return True
 
 
@@ -187,8 +174,7 @@ def plot_layerwise(out, ts, skipped):
     ax.set_ylabel("layerwise index $\\sigma_s^l$")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "layerwise.png"), dpi=120)
-    plt.close(fig)
+    save(fig, os.path.join(out, "layerwise.png"))
     return True
 
 
@@ -230,8 +216,7 @@ def plot_pressure(out, skipped, ts=None, window=None):
     ax.set_xlabel("y [$d_s$]")
     ax.set_ylabel("interfacial pressure $P_t$")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "pressure_profile.png"), dpi=120)
-    plt.close(fig)
+    save(fig, os.path.join(out, "pressure_profile.png"))
     return True
 
 
@@ -274,8 +259,7 @@ def plot_sweep(dirs, target, skipped):
         skipped.append("sweep.png: no window mean has a value")
         return False
     fig.tight_layout()
-    fig.savefig(target, dpi=120)
-    plt.close(fig)
+    save(fig, target)
     return True
 
 

@@ -8,30 +8,13 @@ time, DEM against model (profiles.png, from profiles.csv). Writes them beside ve
 Usage: cases/plot_verification.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
 Exit code 0 when the figure was written, 1 when there is nothing to plot."""
 import argparse
-import csv
 import json
 import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
-
-
-def read_rows(path):
-    if not os.path.exists(path):
-        return None
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+from plot_support import number, plt, read_rows
+import plot_support
 
 
 def main():
@@ -144,10 +127,7 @@ def finish_grid(fig, axes, count, xlabel, ylabel, legend_size, out):
 
 
 def save(fig, out):
-    fig.savefig(out + ".tmp.png", dpi=120)
-    os.replace(out + ".tmp.png", out)
-    plt.close(fig)
-    print(f"wrote {out}")
+    print(f"wrote {plot_support.save(fig, out)}")
 
 
 if __name__ == "__main__":
