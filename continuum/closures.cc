@@ -17,9 +17,17 @@ namespace ratchet::continuum {
 
 namespace {
 double& closure_field(ClosureValues& v, int column) {
-  double* fields[] = {&v.wall_force_big,  &v.wall_force_small, &v.mobility_big,
-                      &v.mobility_small,  &v.diffusion_big,    &v.diffusion_small,
-                      &v.pressure_factor, &v.earth_pressure,   &v.mobility_coupling};
+  double* fields[] = {&v.wall_force_big,
+                      &v.wall_force_small,
+                      &v.mobility_big,
+                      &v.mobility_small,
+                      &v.diffusion_big,
+                      &v.diffusion_small,
+                      &v.pressure_factor,
+                      &v.earth_pressure,
+                      &v.mobility_coupling,
+                      &v.small_overburden_rate,
+                      &v.overburden_reference_thickness};
   return *fields[column];
 }
 
@@ -28,9 +36,9 @@ struct ClosureRange {
   double min, max;
 };
 /// In the order of column_names(); the parameters in declare() use the same ranges.
-constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6},
-                                           {0, 1e6},    {0, 1e6},    {0, 1e6},
-                                           {0, 10},     {1e-6, 100}, {-1, 1}};
+constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6}, {0, 1e6},
+                                           {0, 1e6},    {0, 1e6},    {0, 10},  {1e-6, 100},
+                                           {-1, 1},     {-100, 100}, {0, 1e3}};
 constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
 constexpr ClosureRange kTaperAngleRange{1, 89}; ///< degrees, as channel/taper angle
 
@@ -56,10 +64,26 @@ double cell_value(const std::string& cell, const std::string& column, ClosureRan
 } // namespace
 
 const std::vector<std::string>& ClosureTable::column_names() {
-  static const std::vector<std::string> names{
-      "wall_force_big",  "wall_force_small", "mobility_big",   "mobility_small",   "diffusion_big",
-      "diffusion_small", "pressure_factor",  "earth_pressure", "mobility_coupling"};
+  static const std::vector<std::string> names{"wall_force_big",
+                                              "wall_force_small",
+                                              "mobility_big",
+                                              "mobility_small",
+                                              "diffusion_big",
+                                              "diffusion_small",
+                                              "pressure_factor",
+                                              "earth_pressure",
+                                              "mobility_coupling",
+                                              "small_overburden_rate",
+                                              "overburden_reference_thickness"};
   return names;
+}
+
+double ClosureValues::small_overburden_factor(double h_big) const {
+  if (small_overburden_rate == 0) return 1;
+  // Clamped so that phi and 1/sqrt(phi) stay finite however thick the layer.
+  return std::exp(
+      std::clamp(-small_overburden_rate * (std::max(h_big, 0.0) - overburden_reference_thickness),
+                 -600.0, 600.0));
 }
 
 double* closure_value(ClosureValues& v, const std::string& column) {
@@ -236,6 +260,15 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "sqrt(m_b m_s / r) h_s/(h_b + h_s) per unit force per mass on the small one, the small "
         "by m_sb = 2 chi sqrt(r m_b m_s) h_b/(h_b + h_s) per force on the big one (Onsager-"
         "symmetric; a gradient flow for |chi| <= 1). 0: independent layers. Needs r > 0.");
+  r.add("small overburden rate", v.small_overburden_rate, "1/d_s", kClosureRanges[9].min,
+        kClosureRanges[9].max,
+        "beta: the bottom layer's mobility and remixing are m_s exp(-beta (h_b - h_ref)) and "
+        "D_s exp(-beta (h_b - h_ref)) under a top layer h_b thick (a gradient flow for any "
+        "beta: the cross mobilities scale with sqrt of it). 0: independent of h_b.");
+  r.add("overburden reference thickness", v.overburden_reference_thickness, "d_s",
+        kClosureRanges[10].min, kClosureRanges[10].max,
+        "h_ref: the top layer's thickness at which mobility small and diffusion small hold "
+        "(the calibration cell's h_b).");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
   r.add("threshold small", threshold_small_rpm, "rpm", 0, 1000,

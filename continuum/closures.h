@@ -21,9 +21,16 @@ struct ClosureValues {
   /// chi in [-1, 1]: how strongly a force on one layer moves the other (the mobility matrix's
   /// off-diagonal, relative to the largest a gradient flow allows) [-].
   double mobility_coupling = 0;
+  /// beta: the bottom layer's mobility and remixing fall with the big layer over it as
+  /// exp(-beta (h_b - h_ref)) [1/d_s]; 0: independent of it.
+  double small_overburden_rate = 0;
+  double overburden_reference_thickness = 0; ///< h_ref: the h_b at which m_s, D_s hold [d_s]
   double density_ratio = 1; ///< rho_b / rho_s of the layers [-]: the mixture's, set by the case
   /// r = kappa_P rho_b / rho_s: the weight of the top layer felt by the bottom one.
   double pressure_ratio() const { return pressure_factor * density_ratio; }
+  /// exp(-beta (max(h_b, 0) - h_ref)): the factor on m_s and D_s under a big layer h_b thick
+  /// (1 for beta = 0). D_s/m_s, the remixing potential's weight, does not change with it.
+  double small_overburden_factor(double h_big) const;
 
   /// The model's cross mobilities per unit mass at thicknesses h_b, h_s (what the periodic
   /// calibration cell measures): {m_bs, m_sb}, the drift of the big layer per force per mass

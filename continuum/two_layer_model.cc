@@ -161,10 +161,21 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
   jacobian_.reinit(sparsity_);
 }
 
+TwoLayerModel::Overburden TwoLayerModel::overburden(const Vector& h, const Edge& e) const {
+  const double rate = c_.small_overburden_rate;
+  if (rate == 0) return {};
+  const double Hb = 0.5 * (h[index(big_layer, e.i)] + h[index(big_layer, e.j)]);
+  return {c_.small_overburden_factor(Hb), Hb > 0 ? -0.5 * rate : 0.0};
+}
+
 TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Layer l,
                                                            const Edge& e) const {
-  const double a = cross_scale_[l];
+  double a = cross_scale_[l];
   if (a == 0) return {};
+  // a_b ~ sqrt(m_s), a_s ~ 1/sqrt(m_s): with the overburden, sqrt(phi) and 1/sqrt(phi).
+  const Overburden ob = overburden(h, e);
+  const double a_dlog = (l == big_layer ? 0.5 : -0.5) * ob.dlog; // d ln a / d h_b at a node
+  if (ob.factor != 1) a *= l == big_layer ? std::sqrt(ob.factor) : 1 / std::sqrt(ob.factor);
   const Layer o = other(l);
   const double own = 0.5 * (h[index(l, e.i)] + h[index(l, e.j)]);
   const double oth = 0.5 * (h[index(o, e.i)] + h[index(o, e.j)]);
@@ -172,7 +183,12 @@ TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Laye
   const double S = Hl + Ho + kLogFloor;
   const double d_own = own > 0 ? -0.5 * a * Ho / (S * S) : 0;
   const double d_oth = oth > 0 ? 0.5 * a * (Hl + kLogFloor) / (S * S) : 0;
-  return {a * Ho / S, {d_own, d_own, d_oth, d_oth}};
+  CrossCoupling g{a * Ho / S, {d_own, d_own, d_oth, d_oth}};
+  if (a_dlog != 0) { // h_b is the own layer's for the top layer, the other's for the bottom one
+    const int first = l == big_layer ? 0 : 2;
+    g.dg[first] += g.g * a_dlog, g.dg[first + 1] += g.g * a_dlog;
+  }
+  return g;
 }
 
 Vector TwoLayerModel::make_state(double big_thickness, double small_thickness) const {
@@ -224,9 +240,10 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
   dhdt.reinit(h.size());
   potentials(h);
   for (Layer l : {big_layer, small_layer}) {
-    const double m = mobility(l);
-    if (m == 0) continue;
+    const double m0 = mobility(l);
+    if (m0 == 0) continue;
     for (const Edge& e : edges_) {
+      const double m = l == small_layer ? m0 * overburden(h, e).factor : m0;
       const double xi = driving_difference(mu_, l, e, cross_coupling(h, l, e).g);
       const UpwindWeights u = upwind(xi, upwind_width_);
       const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
@@ -254,8 +271,8 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
   const double Kg = c_.earth_pressure;
   potentials(h);
   for (Layer l : {big_layer, small_layer}) {
-    const double m = mobility(l);
-    if (m == 0) continue;
+    const double m0 = mobility(l);
+    if (m0 == 0) continue;
     const Layer o = other(l);
     // d mu_l / d h_o and d mu_o / d h_l: the head of the bottom layer holds r h_b.
     const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio();
@@ -265,7 +282,8 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       const CrossCoupling g = cross_coupling(h, l, e);
       const UpwindWeights u = upwind(driving_difference(mu_, l, e, g.g), upwind_width_);
       const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
-      const double a = m * e.k;
+      const Overburden ob = l == small_layer ? overburden(h, e) : Overburden{};
+      const double a = m0 * ob.factor * e.k;
       // d xi / du for u = h_l,i  h_l,j  h_o,i  h_o,j, xi = dmu_l + g dmu_o.
       const double dmu_o = mu_[o][e.i] - mu_[o][e.j];
       const double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross,
@@ -276,8 +294,12 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       double dxi[4];
       for (int c = 0; c < 4; ++c) dxi[c] = d_own[c] + g.g * d_oth[c] + dmu_o * g.dg[c];
       // Grouped as without the coupling, so that chi = 0 gives the uncoupled Jacobian bit for bit.
-      const double dF[4] = {a * (up * dxi[0] + u.i), a * (up * dxi[1] - u.j), a * up * dxi[2],
-                            a * up * dxi[3]};
+      double dF[4] = {a * (up * dxi[0] + u.i), a * (up * dxi[1] - u.j), a * up * dxi[2],
+                      a * up * dxi[3]};
+      if (ob.dlog != 0) { // the bottom layer's mobility depends on the top layer (cols 2, 3)
+        const double flux = a * (u.i * hi - u.j * hj);
+        dF[2] += flux * ob.dlog, dF[3] += flux * ob.dlog;
+      }
       for (int c = 0; c < 4; ++c) {
         jacobian_.add(index(l, e.i), cols[c], -dF[c] / lumped_mass_[e.i]);
         jacobian_.add(index(l, e.j), cols[c], dF[c] / lumped_mass_[e.j]);
@@ -323,8 +345,10 @@ double TwoLayerModel::energy(const Vector& h) const {
 }
 
 double TwoLayerModel::relaxation_time(const Vector& h, Layer l) const {
-  const double D = l == big_layer ? c_.diffusion_big : c_.diffusion_small;
-  const double rate = mobility(l) * c_.earth_pressure * volume(h, l) / area_ + D;
+  const double phi =
+      l == small_layer ? c_.small_overburden_factor(volume(h, big_layer) / area_) : 1.0;
+  const double D = phi * (l == big_layer ? c_.diffusion_big : c_.diffusion_small);
+  const double rate = phi * mobility(l) * c_.earth_pressure * volume(h, l) / area_ + D;
   return rate > 0 ? length_ * length_ / rate : std::numeric_limits<double>::infinity();
 }
 

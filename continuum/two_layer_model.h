@@ -9,7 +9,10 @@
 // flux exactly) and dissipates the energy E below for any r in [0, 1]. With the layers'
 // mobilities coupled (closures' chi != 0) each layer's flux is driven by xi = dmu_l + g dmu_o
 // and upwinded by it: still conservative, positive and well balanced; the energy's
-// dissipation is then checked (tests), not guaranteed edge by edge (docs/continuum.md).
+// dissipation is then checked (tests), not guaranteed edge by edge (docs/continuum.md). An
+// overburden rate beta makes the bottom layer's mobility m_s exp(-beta (h_b - h_ref)) on each
+// edge, its cross scale following as sqrt of it: the mobility matrix stays symmetric positive
+// semi-definite, so the flow stays a gradient flow of the same energy.
 
 #include "continuum/closures.h"
 
@@ -99,9 +102,9 @@ public:
   /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
-  /// L^2 / (m_l K g H_l + D_l), H_l the layer's mean thickness: the diffusive time of the
-  /// layer linearised about flat, the scale on which it approaches its steady state.
-  /// Infinite for an immobile layer.
+  /// L^2 / (m_l K g H_l + D_l), H_l the layer's mean thickness (m_s and D_s at the mean h_b):
+  /// the diffusive time of the layer linearised about flat, the scale on which it approaches
+  /// its steady state. Infinite for an immobile layer.
   double relaxation_time(const Vector& h, Layer l) const;
   /// Sets the negative nodes of layer l to zero and scales its positive nodes so that the
   /// volume is unchanged; returns the volume moved (0 if there was no negative node).
@@ -129,6 +132,13 @@ private:
     double dg[4] = {0, 0, 0, 0};
   };
   CrossCoupling cross_coupling(const Vector& h, Layer l, const Edge& e) const;
+  /// The bottom layer's overburden factor phi = exp(-beta (H_b - h_ref)) on an edge (H_b its
+  /// mean h_b), which multiplies m_s (and so D_s: the entropy weight D_s/m_s stays), and
+  /// d ln phi / d h_b at either node of the edge.
+  struct Overburden {
+    double factor = 1, dlog = 0;
+  };
+  Overburden overburden(const Vector& h, const Edge& e) const;
   void potentials(const Vector& h) const; ///< both layers' mu at the nodes, into mu_
   double driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l, const Edge& e,
                             double coupling) const;

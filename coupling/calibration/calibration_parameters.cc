@@ -3,6 +3,8 @@
 
 #include "coupling/base/parameter_error.h"
 
+#include <cmath>
+
 namespace ratchet {
 
 void CalibrationParameters::declare(ParameterRegistry& r) {
@@ -39,6 +41,14 @@ void CalibrationParameters::declare(ParameterRegistry& r) {
   r.add("target relative error", target_relative_error, "-", 1e-4, 1,
         "Runs extend until each closure's standard error is below this fraction of its "
         "value (or the cap).");
+  // The fill study (docs/coupling.md, "The closures depend on the layers' thicknesses"): m_s
+  // falls about exponentially with h_b, and D_s with it; m_b and chi barely change.
+  r.add("overburden fill", overburden_fill, "-", 0, 4,
+        "Big-grain count of a second, thicker cell relative to the scene's (its small grains "
+        "unchanged); 0: none. Per frequency it adds the unforced run and the largest small-"
+        "layer force of both signs, and the table gets small_overburden_rate = -d ln m_s / d "
+        "h_b from the two cells' m_s. That rate's error is reported, not targeted (it does not "
+        "extend the runs). Allowed: 0, or at least 0.1 away from 1.");
   r.add_text("cache directory", cache_directory,
              "Folder of the short runs, one subfolder per run named by a hash of its "
              "parameters: a rerun or a longer frequency list reuses (or extends) what is "
@@ -67,6 +77,10 @@ void CalibrationParameters::check() const {
     throw ParameterError("calibration/max window cycles = " + format_number(max_window_cycles) +
                          " is below calibration/window cycles = " + format_number(window_cycles) +
                          " (allowed: >= the window)");
+  if (overburden_fill != 0 && std::abs(overburden_fill - 1) < 0.1)
+    throw ParameterError("calibration/overburden fill = " + format_number(overburden_fill) +
+                         ": the two cells' big-grain fills would be too close to give the "
+                         "rate (allowed: 0, or a value in [0, 4] at least 0.1 away from 1)");
   if (cache_directory.empty())
     throw ParameterError("calibration/cache directory is empty (allowed: a folder name)");
 }

@@ -22,6 +22,10 @@ struct CalibrationParameters {
   double max_window_cycles = 16;              ///< cap on the window when extending
   double block_cycles = 1;                    ///< length of one block of the block average
   double target_relative_error = 0.05;        ///< extend until each closure is this good
+  /// Big-grain fill of the overburden cell relative to the scene's (0: no overburden runs):
+  /// m_s there against m_s at the scene's fill gives the rate at which the small layer's
+  /// mobility falls with the weight of big grains over it.
+  double overburden_fill = 1.6;
   std::string cache_directory = "ratchet-calibration-cache";
   std::string output_directory = "ratchet-calibration";
 

@@ -3,6 +3,7 @@
 
 #include "coupling/base/parameter_error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -10,19 +11,33 @@
 
 namespace ratchet {
 
+namespace {
+std::string number(double v, int digits = 17) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+} // namespace
+
 std::string CalibrationPoint::label() const {
   char text[128];
-  std::snprintf(text, sizeof text, "N = %g rpm, F_b = %+g, F_s = %+g", rpm, force_big, force_small);
+  std::snprintf(text, sizeof text, "N = %g rpm, F_b = %+g, F_s = %+g%s", rpm, force_big,
+                force_small, overburden() ? (", big fill x" + number(big_fill, 3)).c_str() : "");
   return text;
 }
 
-std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes) {
+std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes,
+                                            double overburden_fill) {
   std::vector<CalibrationPoint> points{{rpm, 0, 0}};
   for (int layer = 0; layer < 2; ++layer)
     for (double a : magnitudes)
       for (double sign : {1.0, -1.0})
         points.push_back(layer == 0 ? CalibrationPoint{rpm, sign * a, 0}
                                     : CalibrationPoint{rpm, 0, sign * a});
+  if (overburden_fill > 0 && !magnitudes.empty()) {
+    const double a = *std::max_element(magnitudes.begin(), magnitudes.end());
+    for (double force : {0.0, a, -a}) points.push_back({rpm, 0, force, overburden_fill});
+  }
   return points;
 }
 
@@ -34,15 +49,9 @@ const std::string& value_of(const ParameterValues& v, const std::string& name) {
   return it->second;
 }
 
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-/// The grain count of a cell of `cell` sections cut from `sections`, rounded.
-std::string scaled_count(const std::string& count, int cell, int sections) {
-  return std::to_string(std::lround(std::stod(count) * cell / sections));
+/// The grain count of a cell of `cell` sections cut from `sections`, times `fill`, rounded.
+std::string scaled_count(const std::string& count, int cell, int sections, double fill = 1) {
+  return std::to_string(std::lround(std::stod(count) * fill * cell / sections));
 }
 
 } // namespace
@@ -65,7 +74,8 @@ std::vector<std::string> point_overrides(const ParameterValues& scene,
   set("channel/sections", std::to_string(c.sections));
   set("grains/small count",
       scaled_count(value_of(scene, "grains/small count"), c.sections, sections));
-  set("grains/big count", scaled_count(value_of(scene, "grains/big count"), c.sections, sections));
+  set("grains/big count",
+      scaled_count(value_of(scene, "grains/big count"), c.sections, sections, p.big_fill));
   set("initial state/source", "layered");
   set("initial state/settle", "true");
   set("shaking/frequency", number(p.rpm));

@@ -19,12 +19,16 @@ namespace ratchet {
 struct CalibrationPoint {
   double rpm = 0;
   double force_big = 0, force_small = 0; ///< imposed axial body force per unit mass [g]
-  std::string label() const;             ///< "N = 105 rpm, F_b = +0.02, F_s = 0"
+  double big_fill = 1;       ///< big-grain count relative to the scene's (1: the scene's fill)
+  std::string label() const; ///< "N = 105 rpm, F_b = +0.02, F_s = 0" (", big fill x1.6")
+  bool overburden() const { return big_fill != 1; }
 };
 
 /// The runs of one frequency: unforced, then each magnitude with both signs on the big layer,
-/// then on the small one.
-std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes);
+/// then on the small one; then, for overburden_fill > 0, the overburden cell's: unforced and
+/// the largest magnitude of both signs on the small layer.
+std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes,
+                                            double overburden_fill = 0);
 
 /// Parameter values "section/name" -> value, as a job's definition lists them
 /// (definition_values in coupling/jobs/job.h).
@@ -32,9 +36,10 @@ using ParameterValues = std::map<std::string, std::string>;
 
 /// The DEM case of a point as --set overrides: every parameter of the scene (calibration/*
 /// dropped), then the periodic cell (calibration/sections, grain counts scaled to keep the fill
-/// per unit area), the layered start, the point's frequency and forces, the short runs' k_n and
-/// dt, the diagnostics the closures need and nothing else, and `cycles` shaking cycles.
-/// Throws ParameterError for a scene the cell cannot be cut from (a sidewall file).
+/// per unit area, the big count also by the point's big_fill), the layered start, the point's
+/// frequency and forces, the short runs' k_n and dt, the diagnostics the closures need and nothing
+/// else, and `cycles` shaking cycles. Throws ParameterError for a scene the cell cannot be cut from
+/// (a sidewall file).
 std::vector<std::string> point_overrides(const ParameterValues& scene,
                                          const CalibrationParameters& c, const CalibrationPoint& p,
                                          double cycles);

@@ -201,4 +201,49 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   return c;
 }
 
+void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& points,
+                    const std::vector<PointMeasurement>& measured, double big_thickness) {
+  const std::string at = "calibration at " + std::to_string(c.rpm) + " rpm, overburden cell: ";
+  std::vector<std::vector<double>> design;
+  std::vector<double> y, sigma;
+  const PointMeasurement* unforced = nullptr;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    design.push_back({1.0, points[k].force_small});
+    y.push_back(measured[k].drift_small.value);
+    sigma.push_back(measured[k].drift_small.error);
+    if (points[k].force_small == 0 && points[k].force_big == 0) unforced = &measured[k];
+  }
+  if (!unforced) throw std::invalid_argument(at + "no run without an imposed force");
+  WeightedFit f;
+  try {
+    f = weighted_least_squares(design, y, sigma);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(at + e.what());
+  }
+  // As fit_drift: a misfit beyond the block errors widens the bar.
+  const double inflation = f.dof > 0 ? std::sqrt(std::max(1.0, f.reduced_chi2())) : 1.0;
+  c.overburden_big_thickness = big_thickness;
+  c.overburden_mobility_small = {f.coefficients[1], inflation * std::sqrt(f.covariance[1][1]),
+                                 static_cast<int>(points.size())};
+  c.overburden_diffusion_small = unforced->diffusion_small;
+  const Estimate &m = c.mobility_small, &m2 = c.overburden_mobility_small;
+  const Estimate &d = c.diffusion_small, &d2 = c.overburden_diffusion_small;
+  // The two cells are independent runs: relative errors add in quadrature.
+  auto quadrature = [](double a, double b) { return std::sqrt(a * a + b * b); };
+  if (m.value > 0 && m2.value > 0) {
+    const double dh = big_thickness - c.big_thickness;
+    c.small_overburden_rate = {std::log(m.value / m2.value) / dh,
+                               quadrature(m.relative_error(), m2.relative_error()) / std::abs(dh),
+                               c.runs + m2.blocks};
+    if (d.value > 0 && d2.value > 0) {
+      const double ratio = (d2.value / m2.value) / (d.value / m.value);
+      c.overburden_remixing_ratio = {
+          ratio,
+          ratio * std::sqrt(std::pow(m.relative_error(), 2) + std::pow(m2.relative_error(), 2) +
+                            std::pow(d.relative_error(), 2) + std::pow(d2.relative_error(), 2)),
+          c.runs + m2.blocks};
+    }
+  }
+}
+
 } // namespace ratchet

@@ -17,6 +17,7 @@
 #include "coupling/base/block_average.h"
 #include "coupling/calibration/calibration_point.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,13 @@ struct FrequencyClosures {
   /// The cell's h_b, h_s, at which chi and the push hold (the model's cross mobilities depend
   /// on the thicknesses) [d_s].
   double big_thickness = 0, small_thickness = 0;
+  /// The overburden cell (calibration/overburden fill; NaN without it): its big-layer
+  /// thickness, m_s and D_s there, the rate beta = ln(m_s / m_s') / (h_b' - h_b) of the
+  /// model's m_s exp(-beta (h_b - h_b^ref)) [1/d_s], and (D_s'/m_s') / (D_s/m_s), 1 where
+  /// remixing falls with the mobility as the model's constant D_s/m_s assumes.
+  double overburden_big_thickness = NAN;
+  Estimate overburden_mobility_small, overburden_diffusion_small;
+  Estimate small_overburden_rate, overburden_remixing_ratio;
   int runs = 0;
   double window_cycles = 0; ///< averaging window of each run
   /// The closure with the largest relative error among those the table holds, and its error.
@@ -70,5 +78,13 @@ struct CellLayers {
 FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
                                const std::vector<PointMeasurement>& measured,
                                const CellLayers& cell, double target_relative_error);
+
+/// The overburden closures of `c` (fitted at the scene's fill, thickness c.big_thickness) from
+/// the overburden cell's runs, whose big layer is `big_thickness` thick: m_s' from u_s = c_s +
+/// m_s' F_s by weighted least squares, D_s' from the unforced run. The rate is NaN where m_s or
+/// m_s' is not positive. Throws std::invalid_argument without two force settings or an
+/// unforced run.
+void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& points,
+                    const std::vector<PointMeasurement>& measured, double big_thickness);
 
 } // namespace ratchet

@@ -17,6 +17,17 @@ namespace ratchet {
 
 namespace fs = std::filesystem;
 
+namespace {
+/// ", beta = 1.3 +- 0.2 /d_s" where the overburden cell ran, else empty.
+std::string overburden_text(const FrequencyClosures& c) {
+  if (std::isnan(c.overburden_big_thickness)) return "";
+  char text[80];
+  std::snprintf(text, sizeof text, ", beta = %.3g +- %.2g /d_s", c.small_overburden_rate.value,
+                c.small_overburden_rate.error);
+  return text;
+}
+} // namespace
+
 void CalibrateJob::declare(ParameterRegistry& r) {
   scene_.declare(r);
   calibration_.declare(r);
@@ -35,8 +46,11 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   const auto& grains = scene_.experiment.grains;
   const double cell_area =
       geometry.area(0, geometry.length()) * calibration_.sections / geometry.sections();
-  const double cell_big =
-      std::lround(double(grains.big_count) * calibration_.sections / geometry.sections());
+  auto big_count = [&](double fill) {
+    return double(
+        std::lround(double(grains.big_count) * fill * calibration_.sections / geometry.sections()));
+  };
+  const double cell_big = big_count(1);
   const double cell_small =
       std::lround(double(grains.small_count) * calibration_.sections / geometry.sections());
   if (cell_big < 1 || cell_small < 1)
@@ -47,10 +61,24 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   cell_.big_thickness = cell_big * grains.mass(dem::big) / density[dem::big] / cell_area;
   cell_.small_thickness = cell_small * grains.mass(dem::small) / density[dem::small] / cell_area;
   cell_.density_ratio = grains.density_ratio;
+  // As point_overrides scales it: the scene's big count times the fill, rounded.
+  const double fill = calibration_.overburden_fill;
+  overburden_big_thickness_ =
+      big_count(fill) * grains.mass(dem::big) / density[dem::big] / cell_area;
+  if (fill > 0 && std::abs(big_count(fill) - cell_big) < 1)
+    throw ParameterError("calibration/overburden fill = " + format_number(fill) +
+                         ": the overburden cell would hold as many big grains as the scene's "
+                         "cell (" +
+                         format_number(cell_big) +
+                         "); allowed: a fill that changes the cell's big count");
   // The short runs' case checked now at the end frequencies and the largest force (the rest
   // differ only in N and F), so that a bad combination fails before the first run.
+  std::vector<CalibrationPoint> checked;
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
-    const CalibrationPoint p{rpm, calibration_.body_forces.back(), 0};
+    checked.push_back({rpm, calibration_.body_forces.back(), 0});
+    if (fill > 0) checked.push_back({rpm, 0, calibration_.body_forces.back(), fill});
+  }
+  for (const CalibrationPoint& p : checked) {
     try {
       locate_cached_dem(
           point_overrides(scene_values_, calibration_, p,
@@ -64,8 +92,8 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   std::snprintf(text, sizeof text,
                 "%zu frequencies %g-%g rpm, %zu runs each in a periodic cell of %d section(s)",
                 calibration_.frequencies.size(), calibration_.frequencies.front(),
-                calibration_.frequencies.back(), design_points(0, calibration_.body_forces).size(),
-                calibration_.sections);
+                calibration_.frequencies.back(),
+                design_points(0, calibration_.body_forces, fill).size(), calibration_.sections);
   return text;
 }
 
@@ -160,7 +188,7 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
   for (double rpm : calibration_.frequencies)
     plan_.push_back({rpm,
                      calibration_.window_cycles,
-                     design_points(rpm, calibration_.body_forces),
+                     design_points(rpm, calibration_.body_forces, calibration_.overburden_fill),
                      {},
                      {},
                      false});
@@ -227,19 +255,27 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
 
     for (auto& f : plan_) {
       if (f.done) continue;
-      std::vector<PointMeasurement> measured;
-      for (const auto& r : f.runs) measured.push_back(r.measured);
+      // The scene's cell gives the closures; the overburden cell, m_s under more big grains.
+      std::vector<CalibrationPoint> points[2];
+      std::vector<PointMeasurement> measured[2];
+      for (std::size_t k = 0; k < f.points.size(); ++k) {
+        points[f.points[k].overburden()].push_back(f.points[k]);
+        measured[f.points[k].overburden()].push_back(f.runs[k].measured);
+      }
       f.closures =
-          fit_closures(f.rpm, f.points, measured, cell_, calibration_.target_relative_error);
+          fit_closures(f.rpm, points[0], measured[0], cell_, calibration_.target_relative_error);
+      if (!points[1].empty())
+        fit_overburden(f.closures, points[1], measured[1], overburden_big_thickness_);
       const bool capped = f.window >= calibration_.max_window_cycles - 1e-9;
       if (talk)
         std::printf("[calibrate] N = %g rpm, window %g cycles: m_b = %.4g +- %.2g, m_s = %.4g "
-                    "+- %.2g, f_b = %.4g +- %.2g, f_s = %.4g +- %.2g; worst %s %.1f %%%s\n",
+                    "+- %.2g, f_b = %.4g +- %.2g, f_s = %.4g +- %.2g%s; worst %s %.1f %%%s\n",
                     f.rpm, f.window, f.closures.mobility_big.value, f.closures.mobility_big.error,
                     f.closures.mobility_small.value, f.closures.mobility_small.error,
                     f.closures.wall_force_big.value, f.closures.wall_force_big.error,
                     f.closures.wall_force_small.value, f.closures.wall_force_small.error,
-                    f.closures.worst_closure.c_str(), 100 * f.closures.worst_relative_error,
+                    overburden_text(f.closures).c_str(), f.closures.worst_closure.c_str(),
+                    100 * f.closures.worst_relative_error,
                     f.closures.converged ? " (target met)"
                     : capped             ? " (cap reached)"
                                          : " (extending)");

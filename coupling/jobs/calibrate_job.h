@@ -52,7 +52,8 @@ private:
   DemCase scene_;
   CalibrationParameters calibration_;
   ParameterValues scene_values_;
-  CellLayers cell_; ///< the periodic cell's layer thicknesses
+  CellLayers cell_;                     ///< the periodic cell's layer thicknesses
+  double overburden_big_thickness_ = 0; ///< h_b of the overburden cell [d_s]
 };
 
 } // namespace ratchet

@@ -59,6 +59,12 @@ std::vector<Column> closure_columns() {
   estimate("push_big", &FrequencyClosures::push_big);
   estimate("push_small", &FrequencyClosures::push_small);
   estimate("pressure", &FrequencyClosures::pressure);
+  estimate("overburden_mobility_small", &FrequencyClosures::overburden_mobility_small);
+  estimate("overburden_diffusion_small", &FrequencyClosures::overburden_diffusion_small);
+  estimate("small_overburden_rate", &FrequencyClosures::small_overburden_rate);
+  estimate("overburden_remixing_ratio", &FrequencyClosures::overburden_remixing_ratio);
+  c.push_back({"overburden_big_thickness",
+               [](const FrequencyClosures& f) { return f.overburden_big_thickness; }});
   c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
   c.push_back({"linearity_small", [](const FrequencyClosures& f) { return f.linearity_small; }});
   c.push_back({"cell_big_thickness", [](const FrequencyClosures& f) { return f.big_thickness; }});
@@ -92,9 +98,15 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
   const bool with_k = std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
     return std::isfinite(f.earth_pressure.value);
   });
+  // The overburden rate where every frequency has its cell (calibration/overburden fill).
+  const bool with_overburden =
+      !r.closures.empty() && std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
+        return std::isfinite(f.overburden_big_thickness);
+      });
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
        "diffusion_small,pressure_factor,mobility_coupling"
-    << (with_k ? ",earth_pressure" : "") << "\n";
+    << (with_k ? ",earth_pressure" : "")
+    << (with_overburden ? ",small_overburden_rate,overburden_reference_thickness" : "") << "\n";
   for (const auto& f : r.closures) {
     std::vector<std::pair<const char*, const Estimate*>> closures = {
         {"wall_force_big", &f.wall_force_big},   {"wall_force_small", &f.wall_force_small},
@@ -134,6 +146,20 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
       }
       s << "," << csv_number(v);
     }
+    if (with_overburden) {
+      // Undetermined where the small layer hardly moves in one of the cells (m_s not
+      // positive); there the model keeps m_s independent of the overburden.
+      double rate = f.small_overburden_rate.value;
+      if (!std::isfinite(rate)) {
+        warnings.push_back("small_overburden_rate at " + csv_number(f.rpm) +
+                           " rpm is undetermined (m_s = " + csv_number(f.mobility_small.value) +
+                           " at the scene's fill, " +
+                           csv_number(f.overburden_mobility_small.value) +
+                           " under the overburden: not both positive); written as 0");
+        rate = 0;
+      }
+      s << "," << csv_number(rate) << "," << csv_number(f.big_thickness);
+    }
     s << "\n";
   }
   return s.str();
@@ -155,14 +181,15 @@ std::string calibration_csv(const CalibrationReport& r) {
 
 std::string runs_csv(const CalibrationReport& r) {
   std::ostringstream s;
-  s << "frequency,force_big,force_small,drift_big,drift_big_error,drift_small,drift_small_error,"
+  s << "frequency,force_big,force_small,big_fill,drift_big,drift_big_error,drift_small,drift_small_"
+       "error,"
        "diffusion_big,diffusion_big_error,diffusion_small,diffusion_small_error,push_big,"
        "push_big_error,push_small,push_small_error,pressure,pressure_error,from_cycle,"
        "to_cycle,source,key,seconds,cost,warnings\n";
   for (const auto& run : r.runs) {
     const auto& m = run.measured;
     s << csv_number(run.point.rpm) << "," << csv_number(run.point.force_big) << ","
-      << csv_number(run.point.force_small);
+      << csv_number(run.point.force_small) << "," << csv_number(run.point.big_fill);
     for (const Estimate* e : {&m.drift_big, &m.drift_small, &m.diffusion_big, &m.diffusion_small,
                               &m.push_big, &m.push_small, &m.pressure})
       s << "," << csv_number(e->value) << "," << csv_number(e->error);
@@ -220,6 +247,7 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
                       {"case_file", r.case_file.empty() ? "(default case)" : r.case_file},
                       {"parameters", scene},
                       {"body_forces", list_text(c.body_forces)},
+                      {"overburden_fill", csv_number(c.overburden_fill)},
                       {"run_keys", keys},
                       {"cache_directory", c.cache_directory},
                       {"wall_seconds", csv_number(r.wall_seconds)}},
@@ -231,6 +259,7 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
   j["case_file"] = r.case_file;
   j["frequencies"] = c.frequencies;
   j["body_forces"] = c.body_forces;
+  j["overburden_fill"] = c.overburden_fill;
   j["target_relative_error"] = c.target_relative_error;
   j["converged"] = r.converged_count();
   io::Json per = io::Json::array();

@@ -90,12 +90,18 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
   e.rpm = table.rpm;
   e.values.assign(table.rpm.size(), std::vector<double>(table.columns.size(), 0.0));
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
+    // The reference thickness of the overburden rate is the calibration cell's: exact.
+    if (table.columns[c] == "overburden_reference_thickness") continue;
     const auto it = std::find(all.columns.begin(), all.columns.end(), table.columns[c] + "_error");
     if (it == all.columns.end())
       throw std::invalid_argument(what + " has no column " + table.columns[c] + "_error");
     const auto k = static_cast<std::size_t>(it - all.columns.begin());
     for (std::size_t r = 0; r < table.rpm.size(); ++r) {
-      const double v = all.values[r][k];
+      double v = all.values[r][k];
+      // An undetermined overburden rate (a small layer that hardly moves in one of the
+      // cells) is tabulated as 0 and not resampled.
+      if (std::isnan(v) && table.columns[c] == "small_overburden_rate" && table.values[r][c] == 0)
+        v = 0;
       if (!(v >= 0) || !std::isfinite(v))
         throw std::invalid_argument(what + ": " + table.columns[c] + "_error at " +
                                     std::to_string(table.rpm[r]) +

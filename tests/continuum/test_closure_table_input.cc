@@ -61,6 +61,11 @@ TEST(ClosureTableInput, ValuesOutsideTheClosureRangesAreRejected) {
                        "column taper_angle: 95 is outside the allowed range [1, 89]"));
   EXPECT_TRUE(contains(load_error("frequency, wall_force_small\n-10, 0.1\n"),
                        "column frequency: -10 is outside"));
+  EXPECT_TRUE(
+      contains(load_error("frequency, small_overburden_rate\n80, 200\n"),
+               "column small_overburden_rate: 200 is outside the allowed range [-100, 100]"));
+  EXPECT_TRUE(contains(load_error("frequency, overburden_reference_thickness\n80, -1\n"),
+                       "column overburden_reference_thickness: -1 is outside the allowed range"));
 }
 
 TEST(ClosureTableInput, RepeatedColumnIsRejected) {

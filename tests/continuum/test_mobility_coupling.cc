@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The coupled mobility matrix of the two-layer model (closures' chi): its Onsager form and
-// the push that reproduces a measured free drift, the exact Jacobian of the coupled fluxes,
-// positivity at dry nodes, and the steady state, which the mobilities must not change.
+// The coupled mobility matrix of the two-layer model (closures' chi) and the bottom layer's
+// mobility falling with the overburden (beta): the Onsager form and the push that reproduces
+// a measured free drift, the exact Jacobian of the coupled fluxes, positivity at dry nodes,
+// and the steady state, which the mobilities must not change.
 // (The linearised decay rates with the coupling on: test_transients.cc, cosine modes.)
 #include "continuum/time_integration.h"
 #include "continuum/two_layer_model.h"
@@ -15,12 +16,14 @@ using namespace ratchet::continuum;
 
 namespace {
 
-ClosureValues coupled(double chi, double r = 0.8) {
+ClosureValues coupled(double chi, double r = 0.8, double overburden_rate = 0) {
   ClosureValues c;
   c.wall_force_big = 0.04, c.wall_force_small = 0.01;
   c.mobility_big = 0.7, c.mobility_small = 0.2;
   c.diffusion_big = 0.03, c.diffusion_small = 0.02;
   c.pressure_factor = r, c.density_ratio = 1, c.earth_pressure = 1, c.mobility_coupling = chi;
+  // The default scene's measured rate is about 1.3 / d_s about h_b = 0.73 (docs/coupling.md).
+  c.small_overburden_rate = overburden_rate, c.overburden_reference_thickness = 0.7;
   return c;
 }
 
@@ -53,9 +56,12 @@ TEST(MobilityCoupling, CrossMobilitiesAreReciprocalAndThePushGivesTheFreeDrift) 
 // layers wet (no clamp active) and the coupling strong. Central differences with step
 // delta err by delta^2 f'''/6 plus round-off eps |f| / delta: with delta = 1e-6 and
 // |f'''| <= 2 D/(m h^3) ~ 1e3 for h >= 0.05, both are below 1e-8 of the largest entry.
+// The overburden factor exp(-beta (h_b - h_ref)) adds terms of the same size for |beta| <= 2.
 TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
-  for (double chi : {0.0, 0.9, -0.5}) {
-    TwoLayerModel model(10.0, 12, coupled(chi));
+  const std::pair<double, double> cases[] = {{0.0, 0.0}, {0.9, 0.0}, {-0.5, 0.0},
+                                             {0.0, 1.3}, {0.9, 2.0}, {-0.5, -0.8}};
+  for (const auto& [chi, beta] : cases) {
+    TwoLayerModel model(10.0, 12, coupled(chi, 0.8, beta));
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> thickness(0.05, 1.5);
     Vector h(2 * model.nodes());
@@ -82,8 +88,9 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
         }
       }
     }
-    std::printf("chi = %.1f: largest |J - J_fd| = %.2e of max |J| = %.2e\n", chi, worst, scale);
-    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi;
+    std::printf("chi = %.1f, beta = %.1f: largest |J - J_fd| = %.2e of max |J| = %.2e\n", chi, beta,
+                worst, scale);
+    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta;
   }
 }
 
@@ -166,9 +173,12 @@ TEST(MobilityCoupling, MobilitiesChangeTheTransientNotTheSteadyState) {
 // is most at risk: remixing off, strong coupling, pushes that drive each layer dry at one end.
 // Every invariant of the run (volumes, h >= 0, the energy never rising between outputs beyond
 // rtol |E|) must hold, with either sign of the coupling.
+// With the overburden too: the bottom layer's mobility then varies by exp(1.5 x 1) along the
+// channel.
 TEST(MobilityCoupling, FrontsFormWithoutBreakingAnInvariant) {
-  for (double chi : {0.9, -0.9}) {
-    ClosureValues c = coupled(chi, 0.9);
+  const std::pair<double, double> cases[] = {{0.9, 0.0}, {-0.9, 0.0}, {0.9, 1.5}};
+  for (const auto& [chi, beta] : cases) {
+    ClosureValues c = coupled(chi, 0.9, beta);
     c.diffusion_big = c.diffusion_small = 0;
     c.wall_force_big = 0.05, c.wall_force_small = -0.02;
     TwoLayerModel model(20.0, 80, c);
@@ -180,9 +190,67 @@ TEST(MobilityCoupling, FrontsFormWithoutBreakingAnInvariant) {
     double dry = 0;
     for (unsigned int i = 0; i < model.nodes(); ++i)
       dry += h[model.index(small_layer, i)] < 1e-6 || h[model.index(big_layer, i)] < 1e-6;
-    std::printf("chi = %+.1f: sigma_s %.4f, %g of %u nodes with a dry layer, %ld steps\n", chi,
-                model.segregation_index(h), dry, model.nodes(), report.steps);
+    std::printf("chi = %+.1f, beta = %.1f: sigma_s %.4f, %g of %u nodes with a dry layer, %ld "
+                "steps\n",
+                chi, beta, model.segregation_index(h), dry, model.nodes(), report.steps);
     EXPECT_GT(dry, 5) << "no front formed: the test checks nothing";
     expect_invariants(report, model, h, time.relative_tolerance);
   }
+}
+
+// On a uniform bed every edge carries the same flux, m_l f_l h_l per unit width, so the end
+// nodes' rates are proportional to the mobility: with the overburden the bottom layer's are
+// exp(-beta (h_b - h_ref)) times those without it, the top layer's unchanged (no coupling).
+// An identity of the scheme: round-off tolerance.
+TEST(MobilityCoupling, TheOverburdenScalesTheBottomLayersMobilityOnly) {
+  for (double hb : {0.3, 0.7, 1.4}) {
+    const TwoLayerModel plain(10.0, 20, coupled(0, 0.8, 0));
+    const TwoLayerModel loaded(10.0, 20, coupled(0, 0.8, 1.3));
+    const Vector h = plain.make_state(hb, 0.6);
+    Vector rate0, rate1;
+    plain.rhs(h, rate0);
+    loaded.rhs(h, rate1);
+    const double factor = std::exp(-1.3 * (hb - 0.7));
+    EXPECT_NEAR(loaded.closures().small_overburden_factor(hb), factor, 1e-15 * factor);
+    for (unsigned int i : {0u, plain.nodes() - 1}) {
+      const double s0 = rate0[plain.index(small_layer, i)], s1 = rate1[plain.index(small_layer, i)];
+      ASSERT_GT(std::abs(s0), 1e-6) << "the push moves nothing: the test checks nothing";
+      EXPECT_NEAR(s1 / s0, factor, 1e-12) << "h_b = " << hb << ", node " << i;
+      EXPECT_EQ(rate1[plain.index(big_layer, i)], rate0[plain.index(big_layer, i)]);
+    }
+  }
+}
+
+// The overburden changes the mobility matrix, not the energy, so as for chi (the test above)
+// the steady state cannot depend on it; the same solver tolerances. With beta = 1.5 about
+// h_ref = 0.35 the bottom layer under the flat top layer (h_b = 0.7) is exp(-0.525) = 0.59
+// times as mobile, so the transient differs. (About h_ref = h_b, the heap's slower bottom
+// layer and the faster one beside it nearly cancel in sigma_s: 0.5 % at tau/4.)
+TEST(MobilityCoupling, TheOverburdenChangesTheTransientNotTheSteadyState) {
+  const double L = 20;
+  auto run = [&](double beta, double end_time, Vector& h) {
+    ClosureValues c = coupled(0.5, 0.8, beta);
+    c.overburden_reference_thickness = 0.35;
+    TwoLayerModel model(L, 80, c);
+    h = model.make_state(0.7, 0.5);
+    TimeParameters time;
+    time.end_time = end_time, time.output_interval = end_time / 10;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    expect_invariants(report, model, h, time.relative_tolerance);
+    return model.segregation_index(h);
+  };
+  const TwoLayerModel probe(L, 80, coupled(0.5));
+  const Vector flat = probe.make_state(0.7, 0.5);
+  const double tau =
+      std::max(probe.relaxation_time(flat, big_layer), probe.relaxation_time(flat, small_layer));
+  Vector h0, h1, early0, early1;
+  const double s0 = run(0.0, 40 * tau, h0), s1 = run(1.5, 40 * tau, h1);
+  const double e0 = run(0.0, 0.25 * tau, early0), e1 = run(1.5, 0.25 * tau, early1);
+  Vector diff = h1;
+  diff -= h0;
+  std::printf("steady sigma_s %.6f vs %.6f (|dh| %.2e); at tau/4 %.4f vs %.4f\n", s0, s1,
+              diff.linfty_norm(), e0, e1);
+  EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
+  EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
 }

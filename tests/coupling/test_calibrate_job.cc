@@ -8,6 +8,7 @@
 #include "coupling/jobs/calibrate_job.h"
 #include "tests/coupling/quiet_job.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -47,13 +48,14 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   fs::remove_all(dir);
   const fs::path cache = dir / "cache";
   ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "a"), 0);
-  // One frequency, one magnitude: the unforced run and +-F on each layer.
+  // One frequency, one magnitude: the unforced run and +-F on each layer, and the overburden
+  // cell's unforced run and +-F on the small layer (calibration/overburden fill, default 1.6).
   io::Json s = io::read_json((dir / "a" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["total"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["total"].get<int>(), 8);
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 0);
   // A window of 1 cycle cannot meet 5 %, so the runs were extended once, to the cap: made
   // in this invocation, so "ran".
-  EXPECT_EQ(s["runs"]["ran"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 8);
   EXPECT_NEAR(s["per_frequency"][0]["window_cycles"].get<double>(), 2.0, 1e-3);
 
   const auto table = continuum::ClosureTable::read_csv((dir / "a" / "closures.csv").string());
@@ -61,19 +63,35 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   EXPECT_GT(v.mobility_big, 0);
   EXPECT_GT(v.mobility_small, 0);
   EXPECT_GT(v.pressure_factor, 0);
+  // The overburden rate refers to the scene's cell: 44 big grains, the overburden cell 70.
+  std::istringstream calibration(testing::read_text(dir / "a" / "calibration.csv"));
+  std::string header, row;
+  std::getline(calibration, header);
+  std::getline(calibration, row);
+  auto cell = [&](const std::string& name) {
+    std::istringstream h(header), r(row);
+    std::string a, b;
+    while (std::getline(h, a, ',') && std::getline(r, b, ','))
+      if (a == name) return std::stod(b);
+    ADD_FAILURE() << "calibration.csv has no column " << name;
+    return 0.0;
+  };
+  EXPECT_EQ(v.overburden_reference_thickness, cell("cell_big_thickness"));
+  EXPECT_NEAR(cell("overburden_big_thickness") / cell("cell_big_thickness"), 70.0 / 44, 1e-9);
+  EXPECT_TRUE(std::isfinite(v.small_overburden_rate));
   EXPECT_THROW(table.at(110, 60, {}), std::invalid_argument); // outside: an error, not a guess
 
   // The same calibration again: everything from the cache, the same table byte for byte.
   ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "b"), 0);
   s = io::read_json((dir / "b" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 8);
   EXPECT_EQ(testing::read_text(dir / "a" / "closures.csv"),
             testing::read_text(dir / "b" / "closures.csv"));
   // A longer list: only the new frequency's runs are made.
   ASSERT_EQ(calibrate(tiny_calibration(cache, "100, 105"), dir / "c"), 0);
   s = io::read_json((dir / "c" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
-  EXPECT_EQ(s["runs"]["ran"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 8);
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 8);
   const std::string c = testing::read_text(dir / "c" / "closures.csv"),
                     a = testing::read_text(dir / "a" / "closures.csv");
   EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";
@@ -100,6 +118,14 @@ TEST(CalibrationPoint, TheShortRunIsTheScenesPeriodicCellAtTheScenesFill) {
   EXPECT_EQ(last("initial state/source"), "layered");
   EXPECT_EQ(last("run/cycles"), "10");
   EXPECT_EQ(last("calibration/sections"), ""); // not a DEM parameter
+  // The overburden cell: only the big count changes, 365 x 1.6 / 4 = 146.
+  const auto thick = point_overrides(scene, c, {90, 0, 0.1, 1.6}, 10);
+  std::vector<std::string> differ;
+  for (std::size_t k = 0; k < o.size(); ++k)
+    if (o[k] != thick[k]) differ.push_back(thick[k]);
+  EXPECT_EQ(differ,
+            (std::vector<std::string>{"grains/big count=146", "shaking/big axial body force=0",
+                                      "shaking/small axial body force=0.10000000000000001"}));
   ParameterValues walls = scene;
   walls["channel/sidewall file"] = "walls.txt";
   EXPECT_THROW(point_overrides(walls, c, {90, 0, 0}, 10), ParameterError);

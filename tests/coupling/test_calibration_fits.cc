@@ -2,7 +2,8 @@
 // The calibration's estimators and fits on constructed data with known answers: block-average
 // rates of a random walk (drift and remixing), weighted least squares against its closed
 // form, and the closure fit as a round trip (drifts made from known mobilities and forces, plus
-// noise of known size, give them back within their stated errors).
+// noise of known size, give them back within their stated errors), also for the rate at which
+// the small layer's mobility falls under a thicker big layer.
 #include "continuum/closures.h"
 #include "coupling/base/block_average.h"
 #include "coupling/base/least_squares.h"
@@ -187,6 +188,67 @@ TEST(CalibrationFit, ConvergesOnlyWhenEveryTabulatedClosureMeetsTheTarget) {
   EXPECT_FALSE(c.worst_closure.empty());
   EXPECT_THROW(fit_closures(105, {points[0], points[1]}, {quiet[0], quiet[1]}, CellLayers{}, 0.05),
                std::invalid_argument);
+}
+
+// The overburden cell's design: the unforced run and the largest magnitude of both signs on
+// the small layer, at the given big fill; the scene's runs are unchanged before them.
+TEST(CalibrationFit, TheOverburdenCellAddsThreeSmallLayerRuns) {
+  const auto plain = design_points(105, {0.05, 0.1});
+  const auto points = design_points(105, {0.05, 0.1}, 1.6);
+  ASSERT_EQ(points.size(), plain.size() + 3);
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    EXPECT_FALSE(points[k].overburden());
+    EXPECT_EQ(points[k].label(), plain[k].label());
+  }
+  const double forces[3] = {0, 0.1, -0.1};
+  for (int k = 0; k < 3; ++k) {
+    const CalibrationPoint& p = points[plain.size() + static_cast<std::size_t>(k)];
+    EXPECT_EQ(p.big_fill, 1.6);
+    EXPECT_EQ(p.force_big, 0);
+    EXPECT_EQ(p.force_small, forces[k]);
+    EXPECT_NE(p.label().find("big fill x1.6"), std::string::npos);
+  }
+}
+
+// Round trip of the overburden rate: drifts from m_s at h_b = 0.73 and m_s exp(-beta dh) at
+// h_b' = 1.17 (beta = 1.3, the default scene's size), remixing scaled the same way, plus noise.
+// beta = ln(m_s / m_s') / dh carries the quadrature of both relative errors; at 5-10 % relative
+// errors the logarithm is linear to a few per cent, so the same tolerances as the fit above:
+// 4 sigma on each fit, RMS z over 200 fits in [0.8, 1.2]; the remixing ratio within 4 sigma of 1.
+TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
+  const CellLayers cell{0.73, 0.73, 1.0};
+  const double thick = 1.17, beta = 1.3, factor = std::exp(-beta * (thick - 0.73));
+  const double m[2][2] = {{0.6, 0}, {0, 0.45}}, f[2] = {0.05, 0.03};
+  const double m_thick[2][2] = {{0.6, 0}, {0, 0.45 * factor}};
+  const auto all = design_points(120, {0.05, 0.1}, 1.6);
+  std::vector<CalibrationPoint> scene(all.begin(), all.end() - 3), over(all.end() - 3, all.end());
+  std::mt19937_64 rng(5);
+  double z2 = 0;
+  const int fits = 200;
+  for (int r = 0; r < fits; ++r) {
+    FrequencyClosures c = fit_closures(120, scene, synthetic(scene, m, f, 0.002, rng), cell, 0.05);
+    auto measured = synthetic(over, m_thick, f, 0.002, rng);
+    for (auto& mm : measured)
+      mm.diffusion_small.value *= factor, mm.diffusion_small.error *= factor;
+    fit_overburden(c, over, measured, thick);
+    EXPECT_EQ(c.overburden_big_thickness, thick);
+    const double z = (c.small_overburden_rate.value - beta) / c.small_overburden_rate.error;
+    ASSERT_LT(std::abs(z), 4) << "fit " << r;
+    z2 += z * z;
+    EXPECT_NEAR(c.overburden_remixing_ratio.value, 1, 4 * c.overburden_remixing_ratio.error);
+  }
+  EXPECT_GT(std::sqrt(z2 / fits), 0.8);
+  EXPECT_LT(std::sqrt(z2 / fits), 1.2);
+
+  // A small layer that does not move under the overburden: no rate, not a guess.
+  const double stuck[2][2] = {{0.6, 0}, {0, -0.01}};
+  FrequencyClosures c = fit_closures(120, scene, synthetic(scene, m, f, 1e-5, rng), cell, 0.05);
+  fit_overburden(c, over, synthetic(over, stuck, f, 1e-5, rng), thick);
+  EXPECT_TRUE(std::isnan(c.small_overburden_rate.value));
+  // Without its unforced run the overburden cell is not fitted.
+  EXPECT_THROW(
+      fit_overburden(c, {over[1], over[2]}, synthetic({over[1], over[2]}, m, f, 1e-5, rng), thick),
+      std::invalid_argument);
 }
 
 } // namespace
