@@ -77,6 +77,21 @@ CachedDemRun locate_cached_dem(const std::vector<std::string>& overrides,
   return r;
 }
 
+double cycles_to_run(const std::vector<std::string>& overrides, const std::string& cache_directory,
+                     double cycles) {
+  const CachedRun cached =
+      inspect_cached_run(locate_cached_dem(overrides, cache_directory).dir, cycles);
+  switch (cached.state) {
+  case CachedRun::State::complete:
+    return 0;
+  case CachedRun::State::resumable:
+    return cached.cycles > 0 ? cycles - cached.cycles : cycles;
+  case CachedRun::State::missing:
+    break;
+  }
+  return cycles;
+}
+
 CachedDemRun run_cached_dem(const std::vector<std::string>& overrides,
                             const std::string& cache_directory, double cycles, bool cached_only,
                             const std::string& label) {

@@ -28,6 +28,12 @@ struct CachedDemRun {
 CachedDemRun locate_cached_dem(const std::vector<std::string>& overrides,
                                const std::string& cache_directory);
 
+/// The shaking cycles run_cached_dem would run for the run of `overrides`, `cycles` long: 0
+/// when the cache has it, the difference when it extends a shorter finished run, all of them
+/// otherwise (a killed run's checkpoint counts as nothing: its cycle is not read here).
+double cycles_to_run(const std::vector<std::string>& overrides, const std::string& cache_directory,
+                     double cycles);
+
 /// Finds, continues or runs the run of `overrides`, `cycles` cycles long (its run/cycles).
 /// `cached_only`: another MPI rank ran it, so it must be there. Throws std::runtime_error
 /// naming `label` ("calibration run at N = 105 rpm, ...") and the run's log when it fails.

@@ -215,11 +215,20 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
     std::vector<double> shared(3 * items.size(), 0.0); // source code, seconds, cycles run
     const std::size_t mine = (items.size() + size - 1 - rank) / size;
     std::size_t done_here = 0;
+    // The ETA counts only the cycles still to run: cached runs cost nothing.
+    double cycles_left = 0;
+    if (talk)
+      for (std::size_t k = rank; k < items.size(); k += size)
+        cycles_left += cycles_to_run(
+            point_overrides(scene_values_, calibration_, items[k].f->points[items[k].point],
+                            calibration_.transient_cycles + items[k].f->window),
+            calibration_.cache_directory, calibration_.transient_cycles + items[k].f->window);
     for (std::size_t k = rank; k < items.size(); k += size) {
       const Frequency& f = *items[k].f;
       const double cycles = calibration_.transient_cycles + f.window;
       CalibrationRun& r = runs[k] = run_point(f.points[items[k].point], cycles, false);
       ++done_here;
+      cycles_left = std::max(0.0, cycles_left - r.cycles_run);
       seconds_running += r.seconds;
       cycles_run += r.cycles_run;
       shared[3 * k] = r.source == "ran" ? 1 : r.source == "extended" ? 2 : 0;
@@ -232,7 +241,8 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
                     r.source.c_str(), r.measured.drift_big.value, r.measured.drift_big.error,
                     r.measured.drift_small.value, r.measured.drift_small.error,
                     clock_text(wall_now() - start).c_str(),
-                    clock_text(per_cycle * (mine - done_here) * cycles).c_str());
+                    per_cycle > 0 || cycles_left == 0 ? clock_text(per_cycle * cycles_left).c_str()
+                                                      : "unknown");
     }
     ranks::barrier();
     ranks::sum(shared);
