@@ -8,7 +8,9 @@ ratchet="${1:-../build/ratchet}"
 gen() { # gen FILE --set ... : write FILE from the defaults plus the overrides
   local out="$1"; shift
   mkdir -p "$(dirname "$out")"
-  "$ratchet" parameters "$@" > "$out.tmp" && mv "$out.tmp" "$out"
+  # Skin 0.3, not the default 0.15: the shipped calibration, verification and benchmark runs
+  # were made with it, and it is part of every run's cache key (a rerun finds those runs).
+  "$ratchet" parameters --set "integration/skin=0.3" "$@" > "$out.tmp" && mv "$out.tmp" "$out"
 }
 gen default/default.prm --set "output/directory=run-default"
 

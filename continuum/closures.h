@@ -31,6 +31,8 @@ struct ClosureValues {
   /// exp(-beta (max(h_b, 0) - h_ref)): the factor on m_s and D_s under a big layer h_b thick
   /// (1 for beta = 0). D_s/m_s, the remixing potential's weight, does not change with it.
   double small_overburden_factor(double h_big) const;
+  /// |ln factor| at most this, so that the factor and 1/sqrt of it stay finite.
+  static constexpr double kOverburdenExponentLimit = 600;
 
   /// The model's cross mobilities per unit mass at thicknesses h_b, h_s (what the periodic
   /// calibration cell measures): {m_bs, m_sb}, the drift of the big layer per force per mass
@@ -40,7 +42,8 @@ struct ClosureValues {
   /// Onsager-symmetric (r h_b m_bs = h_s m_sb), and the matrix [[r h_b m_b, r h_b m_bs],
   /// [h_s m_sb, h_s m_s]] stays positive semi-definite for every h when |chi| <= 1 (the
   /// harmonic mean 2 h_b h_s / (h_b + h_s) never exceeds sqrt(h_b h_s)). Zero when a layer is
-  /// immobile.
+  /// immobile. With m_s as tabulated: the matrix at h_b = h_ref, the calibration cell's (the
+  /// model multiplies m_s by small_overburden_factor(h_b), the cross terms by its square root).
   std::array<double, 2> cross_mobilities(double h_big, double h_small) const;
   /// The wall forces {f_b, f_s} that give the free drifts {c_b, c_s} with the model's mobility
   /// matrix at thicknesses h_b, h_s: [[m_b, m_bs], [m_sb, m_s]] f = c. Throws

@@ -165,7 +165,11 @@ TwoLayerModel::Overburden TwoLayerModel::overburden(const Vector& h, const Edge&
   const double rate = c_.small_overburden_rate;
   if (rate == 0) return {};
   const double Hb = 0.5 * (h[index(big_layer, e.i)] + h[index(big_layer, e.j)]);
-  return {c_.small_overburden_factor(Hb), Hb > 0 ? -0.5 * rate : 0.0};
+  const double factor = c_.small_overburden_factor(Hb);
+  // No slope where h_b is clamped at 0 or the factor at its bounds (closures.cc).
+  const bool sloped =
+      Hb > 0 && std::abs(std::log(factor)) < ClosureValues::kOverburdenExponentLimit;
+  return {factor, sloped ? -0.5 * rate : 0.0};
 }
 
 TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Layer l,

@@ -226,11 +226,23 @@ void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& p
   c.overburden_mobility_small = {f.coefficients[1], inflation * std::sqrt(f.covariance[1][1]),
                                  static_cast<int>(points.size())};
   c.overburden_diffusion_small = unforced->diffusion_small;
+  const double c0 = f.coefficients[0], m0 = f.coefficients[1], scale = inflation * inflation;
+  c.overburden_free_drift_small = {c0, inflation * std::sqrt(f.covariance[0][0]),
+                                   static_cast<int>(points.size())};
+  // c/m by linear propagation with the fit's covariance of (c, m).
+  const double var =
+      scale * (f.covariance[0][0] / (m0 * m0) + c0 * c0 * f.covariance[1][1] / std::pow(m0, 4) -
+               2 * c0 * f.covariance[0][1] / std::pow(m0, 3));
+  c.overburden_diagonal_push_small = {c0 / m0, std::sqrt(std::max(0.0, var)),
+                                      static_cast<int>(points.size())};
   const Estimate &m = c.mobility_small, &m2 = c.overburden_mobility_small;
   const Estimate &d = c.diffusion_small, &d2 = c.overburden_diffusion_small;
   // The two cells are independent runs: relative errors add in quadrature.
   auto quadrature = [](double a, double b) { return std::sqrt(a * a + b * b); };
-  if (m.value > 0 && m2.value > 0) {
+  // Only where both mobilities stand above their noise (two standard errors, as
+  // fluidised_from_rpm): below the small layer's fluidisation both are noise, and the log of
+  // their ratio any number.
+  if (m.value - 2 * m.error > 0 && m2.value - 2 * m2.error > 0) {
     const double dh = big_thickness - c.big_thickness;
     c.small_overburden_rate = {std::log(m.value / m2.value) / dh,
                                quadrature(m.relative_error(), m2.relative_error()) / std::abs(dh),

@@ -57,6 +57,10 @@ struct FrequencyClosures {
   double overburden_big_thickness = NAN;
   Estimate overburden_mobility_small, overburden_diffusion_small;
   Estimate small_overburden_rate, overburden_remixing_ratio;
+  /// The small layer's free drift c_s' in the overburden cell and c_s' / m_s', its push
+  /// without coupling there (against diagonal_push_small: does the push change under the
+  /// heap?).
+  Estimate overburden_free_drift_small, overburden_diagonal_push_small;
   int runs = 0;
   double window_cycles = 0; ///< averaging window of each run
   /// The closure with the largest relative error among those the table holds, and its error.
@@ -81,9 +85,9 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
 
 /// The overburden closures of `c` (fitted at the scene's fill, thickness c.big_thickness) from
 /// the overburden cell's runs, whose big layer is `big_thickness` thick: m_s' from u_s = c_s +
-/// m_s' F_s by weighted least squares, D_s' from the unforced run. The rate is NaN where m_s or
-/// m_s' is not positive. Throws std::invalid_argument without two force settings or an
-/// unforced run.
+/// m_s' F_s by weighted least squares, D_s' from the unforced run. The rate is NaN
+/// (undetermined) unless both m_s and m_s' exceed twice their errors. Throws
+/// std::invalid_argument without two force settings or an unforced run.
 void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& points,
                     const std::vector<PointMeasurement>& measured, double big_thickness);
 

@@ -63,6 +63,8 @@ std::vector<Column> closure_columns() {
   estimate("overburden_diffusion_small", &FrequencyClosures::overburden_diffusion_small);
   estimate("small_overburden_rate", &FrequencyClosures::small_overburden_rate);
   estimate("overburden_remixing_ratio", &FrequencyClosures::overburden_remixing_ratio);
+  estimate("overburden_free_drift_small", &FrequencyClosures::overburden_free_drift_small);
+  estimate("overburden_diagonal_push_small", &FrequencyClosures::overburden_diagonal_push_small);
   c.push_back({"overburden_big_thickness",
                [](const FrequencyClosures& f) { return f.overburden_big_thickness; }});
   c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
@@ -147,16 +149,24 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
       s << "," << csv_number(v);
     }
     if (with_overburden) {
-      // Undetermined where the small layer hardly moves in one of the cells (m_s not
-      // positive); there the model keeps m_s independent of the overburden.
+      // Undetermined where the small layer hardly moves in one of the cells (m_s within two
+      // errors of 0); there the model keeps m_s independent of the overburden.
       double rate = f.small_overburden_rate.value;
       if (!std::isfinite(rate)) {
         warnings.push_back("small_overburden_rate at " + csv_number(f.rpm) +
                            " rpm is undetermined (m_s = " + csv_number(f.mobility_small.value) +
-                           " at the scene's fill, " +
-                           csv_number(f.overburden_mobility_small.value) +
-                           " under the overburden: not both positive); written as 0");
+                           " +- " + csv_number(f.mobility_small.error) + " at the scene's fill, " +
+                           csv_number(f.overburden_mobility_small.value) + " +- " +
+                           csv_number(f.overburden_mobility_small.error) +
+                           " under the overburden: not both above twice their errors); written "
+                           "as 0");
         rate = 0;
+      }
+      if (std::abs(rate) > 100) { // the table's range (continuum/closures.cc)
+        warnings.push_back("small_overburden_rate = " + csv_number(rate) + " at " +
+                           csv_number(f.rpm) + " rpm lies outside [-100, 100] /d_s; written as " +
+                           "the limit");
+        rate = std::clamp(rate, -100.0, 100.0);
       }
       s << "," << csv_number(rate) << "," << csv_number(f.big_thickness);
     }

@@ -168,7 +168,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   csv << "frequency,sigma_steady,sigma_steady_p16,sigma_steady_p84,sigma_observed,"
          "sigma_observed_p16,sigma_observed_p84";
   for (double psi : case_.output.shift_percentages) csv << ",ybar_s_" << number(psi);
-  csv << ",pressure_gradient,kappa,steady\n";
+  csv << ",pressure_gradient,kappa,steady,pressure_gradient_observed,kappa_observed\n";
   for (std::size_t i = 0; i < nominal.points.size(); ++i) {
     const PredictedPoint& p = nominal.points[i];
     std::vector<double> st, ob;
@@ -181,7 +181,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
         << number(percentile(ob, 0.16)) << "," << number(percentile(ob, 0.84));
     for (double y : p.shift_steady) csv << "," << number(y);
     csv << "," << number(p.pressure_gradient) << "," << number(p.kappa) << "," << (p.steady ? 1 : 0)
-        << "\n";
+        << "," << number(p.pressure_gradient_observed) << "," << number(p.kappa_observed) << "\n";
   }
   out.write("prediction.csv", csv.str());
 

@@ -273,6 +273,7 @@ PredictedCurve predict_curve(const ContinuumCase& c, const std::vector<double>& 
     const double t = observation_cycles * shaking.period();
     if (p.steady && t >= r.report.time) {
       p.sigma_observed = p.sigma_steady; // after the steady stop nothing changes
+      p.pressure_gradient_observed = p.pressure_gradient, p.kappa_observed = p.kappa;
       p.observed_profile = r.profile;
     } else {
       // A second run that ends exactly at t_obs (no steady stop, one output).
@@ -283,6 +284,8 @@ PredictedCurve predict_curve(const ContinuumCase& c, const std::vector<double>& 
       if (t > 0) {
         ContinuumResult observed = run_continuum(to_t, rpm);
         p.sigma_observed = observed.final.segregation_index;
+        p.pressure_gradient_observed = observed.final.pressure_gradient;
+        p.kappa_observed = observed.final.kappa;
         p.observed_profile = std::move(observed.profile);
       }
     }

@@ -10,6 +10,7 @@
 #include "coupling/continuum_case.h"
 #include "coupling/continuum_run.h"
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +31,8 @@ struct PredictedPoint {
   double sigma_steady = 0, sigma_observed = 0; ///< sigma_s at steady state / t_obs
   std::vector<double> shift_steady;            ///< ybar_s(psi) at steady state
   double pressure_gradient = 0, kappa = 0;     ///< P', kappa at steady state
+  /// P', kappa at the observation time (what a DEM run of that length measures).
+  double pressure_gradient_observed = NAN, kappa_observed = NAN;
   bool steady = false;
   LayerProfile observed_profile; ///< h_b(y), h_s(y) at t_obs
 };

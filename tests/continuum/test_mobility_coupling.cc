@@ -221,6 +221,34 @@ TEST(MobilityCoupling, TheOverburdenScalesTheBottomLayersMobilityOnly) {
   }
 }
 
+// With the coupling on, the uniform bed's rates are those of the mobility matrix with the
+// overburden: the bottom layer's own mobility times phi, both cross terms times sqrt(phi)
+// (so that the matrix stays symmetric), i.e. rate_b ~ m_b f_b + sqrt(phi) m_bs f_s and
+// rate_s ~ phi m_s f_s + sqrt(phi) m_sb f_b, m_bs, m_sb from cross_mobilities at h_ref.
+// Tolerance 1e-5: the scheme's cross terms divide by h_b + h_s + 1e-6 (kLogFloor).
+TEST(MobilityCoupling, TheOverburdenScalesTheCrossMobilitiesBySqrtPhi) {
+  const double hb = 1.2, hs = 0.6, beta = 1.3;
+  const ClosureValues c0 = coupled(0.7, 0.8, 0), c1 = coupled(0.7, 0.8, beta);
+  const TwoLayerModel plain(10.0, 20, c0), loaded(10.0, 20, c1);
+  const Vector h = plain.make_state(hb, hs);
+  Vector rate0, rate1;
+  plain.rhs(h, rate0);
+  loaded.rhs(h, rate1);
+  const double phi = c1.small_overburden_factor(hb), root = std::sqrt(phi);
+  const auto [m_bs, m_sb] = c0.cross_mobilities(hb, hs);
+  const double fb = c0.wall_force_big, fs = c0.wall_force_small;
+  const double ratio_b =
+      (c0.mobility_big * fb + root * m_bs * fs) / (c0.mobility_big * fb + m_bs * fs);
+  const double ratio_s =
+      (phi * c0.mobility_small * fs + root * m_sb * fb) / (c0.mobility_small * fs + m_sb * fb);
+  ASSERT_GT(std::abs(ratio_b - 1), 1e-2)
+      << "the overburden changes nothing: the test checks nothing";
+  const unsigned int i = 0;
+  EXPECT_NEAR(rate1[plain.index(big_layer, i)] / rate0[plain.index(big_layer, i)], ratio_b, 1e-5);
+  EXPECT_NEAR(rate1[plain.index(small_layer, i)] / rate0[plain.index(small_layer, i)], ratio_s,
+              1e-5);
+}
+
 // The overburden changes the mobility matrix, not the energy, so as for chi (the test above)
 // the steady state cannot depend on it; the same solver tolerances. With beta = 1.5 about
 // h_ref = 0.35 the bottom layer under the flat top layer (h_b = 0.7) is exp(-0.525) = 0.59

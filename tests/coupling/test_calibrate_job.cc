@@ -78,7 +78,9 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   };
   EXPECT_EQ(v.overburden_reference_thickness, cell("cell_big_thickness"));
   EXPECT_NEAR(cell("overburden_big_thickness") / cell("cell_big_thickness"), 70.0 / 44, 1e-9);
-  EXPECT_TRUE(std::isfinite(v.small_overburden_rate));
+  // The table holds calibration.csv's rate, or 0 where that is undetermined (NaN).
+  const double rate = cell("small_overburden_rate");
+  EXPECT_EQ(v.small_overburden_rate, std::isnan(rate) ? 0.0 : rate);
   EXPECT_THROW(table.at(110, 60, {}), std::invalid_argument); // outside: an error, not a guess
 
   // The same calibration again: everything from the cache, the same table byte for byte.

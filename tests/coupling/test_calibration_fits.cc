@@ -236,6 +236,9 @@ TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
     ASSERT_LT(std::abs(z), 4) << "fit " << r;
     z2 += z * z;
     EXPECT_NEAR(c.overburden_remixing_ratio.value, 1, 4 * c.overburden_remixing_ratio.error);
+    // Uncoupled, so the push without coupling is the true one.
+    EXPECT_NEAR(c.overburden_diagonal_push_small.value, f[1],
+                4 * c.overburden_diagonal_push_small.error);
   }
   EXPECT_GT(std::sqrt(z2 / fits), 0.8);
   EXPECT_LT(std::sqrt(z2 / fits), 1.2);
@@ -244,6 +247,11 @@ TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
   const double stuck[2][2] = {{0.6, 0}, {0, -0.01}};
   FrequencyClosures c = fit_closures(120, scene, synthetic(scene, m, f, 1e-5, rng), cell, 0.05);
   fit_overburden(c, over, synthetic(over, stuck, f, 1e-5, rng), thick);
+  EXPECT_TRUE(std::isnan(c.small_overburden_rate.value));
+  // Nor one whose mobility is within its noise (m_s' = 0.002, errors about 0.01).
+  const double noise_level[2][2] = {{0.6, 0}, {0, 0.002}};
+  fit_overburden(c, over, synthetic(over, noise_level, f, 0.002, rng), thick);
+  EXPECT_LT(c.overburden_mobility_small.value - 2 * c.overburden_mobility_small.error, 0);
   EXPECT_TRUE(std::isnan(c.small_overburden_rate.value));
   // Without its unforced run the overburden cell is not fitted.
   EXPECT_THROW(
