@@ -27,6 +27,38 @@ ClosureValues coupled(double chi, double r = 0.8, double overburden_rate = 0) {
   return c;
 }
 
+/// Runs both closure sets from the flat bed (h_b, h_s) of a 20 d_s channel on 80 cells, to 40
+/// and to 1/4 relaxation times tau (the first set's, the slower layer's): the final profiles must
+/// agree within the solvers' tolerance (rtol 1e-8 of the thickness, a margin of 100 for the slow
+/// final approach), sigma_s at tau/4 must differ by more than 5 %.
+void expect_same_steady_state_other_transient(const ClosureValues& a, const ClosureValues& b,
+                                              double hb, double hs) {
+  const double L = 20;
+  auto run = [&](const ClosureValues& c, double end_time, Vector& h) {
+    TwoLayerModel model(L, 80, c);
+    h = model.make_state(hb, hs);
+    TimeParameters time;
+    time.end_time = end_time, time.output_interval = end_time / 10;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    expect_invariants(report, model, h, time.relative_tolerance);
+    return model.segregation_index(h);
+  };
+  const TwoLayerModel probe(L, 80, a);
+  const Vector flat = probe.make_state(hb, hs);
+  const double tau =
+      std::max(probe.relaxation_time(flat, big_layer), probe.relaxation_time(flat, small_layer));
+  Vector h0, h1, early0, early1;
+  const double s0 = run(a, 40 * tau, h0), s1 = run(b, 40 * tau, h1);
+  const double e0 = run(a, 0.25 * tau, early0), e1 = run(b, 0.25 * tau, early1);
+  Vector diff = h1;
+  diff -= h0;
+  std::printf("steady sigma_s %.6f vs %.6f (|dh| %.2e); at tau/4 %.4f vs %.4f\n", s0, s1,
+              diff.linfty_norm(), e0, e1);
+  EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
+  EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
+}
+
 } // namespace
 
 // Onsager reciprocity in the model's energy variables (r mu_b, mu_s): r h_b m_bs = h_s m_sb,
@@ -142,30 +174,7 @@ TEST(MobilityCoupling, ADryNodeLosesNothingThroughTheCoupling) {
 // thickness, a margin of 100 for the slow final approach), while their transients differ by
 // far more: sigma_s at a quarter of the relaxation time moves with the coupling.
 TEST(MobilityCoupling, MobilitiesChangeTheTransientNotTheSteadyState) {
-  const double L = 20;
-  auto run = [&](double chi, double end_time, Vector& h) {
-    TwoLayerModel model(L, 80, coupled(chi));
-    h = model.make_state(0.5, 0.5);
-    TimeParameters time;
-    time.end_time = end_time, time.output_interval = end_time / 10;
-    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-    const auto report = integrate(model, h, time);
-    expect_invariants(report, model, h, time.relative_tolerance);
-    return model.segregation_index(h);
-  };
-  const TwoLayerModel probe(L, 80, coupled(0));
-  const Vector flat = probe.make_state(0.5, 0.5);
-  const double tau =
-      std::max(probe.relaxation_time(flat, big_layer), probe.relaxation_time(flat, small_layer));
-  Vector h0, h1, early0, early1;
-  const double s0 = run(0.0, 40 * tau, h0), s1 = run(0.8, 40 * tau, h1);
-  const double e0 = run(0.0, 0.25 * tau, early0), e1 = run(0.8, 0.25 * tau, early1);
-  Vector diff = h1;
-  diff -= h0;
-  std::printf("steady sigma_s %.6f vs %.6f (|dh| %.2e); at tau/4 %.4f vs %.4f\n", s0, s1,
-              diff.linfty_norm(), e0, e1);
-  EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
-  EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
+  expect_same_steady_state_other_transient(coupled(0.0), coupled(0.8), 0.5, 0.5);
 }
 
 // The energy identity of the coupled scheme is not exact edge by edge where fronts form (the
@@ -255,30 +264,7 @@ TEST(MobilityCoupling, TheOverburdenScalesTheCrossMobilitiesBySqrtPhi) {
 // times as mobile, so the transient differs. (About h_ref = h_b, the heap's slower bottom
 // layer and the faster one beside it nearly cancel in sigma_s: 0.5 % at tau/4.)
 TEST(MobilityCoupling, TheOverburdenChangesTheTransientNotTheSteadyState) {
-  const double L = 20;
-  auto run = [&](double beta, double end_time, Vector& h) {
-    ClosureValues c = coupled(0.5, 0.8, beta);
-    c.overburden_reference_thickness = 0.35;
-    TwoLayerModel model(L, 80, c);
-    h = model.make_state(0.7, 0.5);
-    TimeParameters time;
-    time.end_time = end_time, time.output_interval = end_time / 10;
-    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-    const auto report = integrate(model, h, time);
-    expect_invariants(report, model, h, time.relative_tolerance);
-    return model.segregation_index(h);
-  };
-  const TwoLayerModel probe(L, 80, coupled(0.5));
-  const Vector flat = probe.make_state(0.7, 0.5);
-  const double tau =
-      std::max(probe.relaxation_time(flat, big_layer), probe.relaxation_time(flat, small_layer));
-  Vector h0, h1, early0, early1;
-  const double s0 = run(0.0, 40 * tau, h0), s1 = run(1.5, 40 * tau, h1);
-  const double e0 = run(0.0, 0.25 * tau, early0), e1 = run(1.5, 0.25 * tau, early1);
-  Vector diff = h1;
-  diff -= h0;
-  std::printf("steady sigma_s %.6f vs %.6f (|dh| %.2e); at tau/4 %.4f vs %.4f\n", s0, s1,
-              diff.linfty_norm(), e0, e1);
-  EXPECT_LT(diff.linfty_norm(), 100 * 1e-8 * h0.linfty_norm());
-  EXPECT_GT(std::abs(e1 - e0), 0.05 * std::abs(e0));
+  ClosureValues plain = coupled(0.5, 0.8, 0), loaded = coupled(0.5, 0.8, 1.5);
+  plain.overburden_reference_thickness = loaded.overburden_reference_thickness = 0.35;
+  expect_same_steady_state_other_transient(plain, loaded, 0.7, 0.5);
 }
