@@ -16,18 +16,20 @@
 namespace ratchet::continuum {
 
 namespace {
+/// The closures a table can hold, in the order of column_names() and kClosureRanges.
+constexpr std::size_t kClosureColumns = 11;
 double& closure_field(ClosureValues& v, int column) {
-  double* fields[] = {&v.wall_force_big,
-                      &v.wall_force_small,
-                      &v.mobility_big,
-                      &v.mobility_small,
-                      &v.diffusion_big,
-                      &v.diffusion_small,
-                      &v.pressure_factor,
-                      &v.earth_pressure,
-                      &v.mobility_coupling,
-                      &v.small_overburden_rate,
-                      &v.overburden_reference_thickness};
+  double* fields[kClosureColumns] = {&v.wall_force_big,
+                                     &v.wall_force_small,
+                                     &v.mobility_big,
+                                     &v.mobility_small,
+                                     &v.diffusion_big,
+                                     &v.diffusion_small,
+                                     &v.pressure_factor,
+                                     &v.earth_pressure,
+                                     &v.mobility_coupling,
+                                     &v.small_overburden_rate,
+                                     &v.overburden_reference_thickness};
   return *fields[column];
 }
 
@@ -39,6 +41,8 @@ struct ClosureRange {
 constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6}, {0, 1e6},
                                            {0, 1e6},    {0, 1e6},    {0, 10},  {1e-6, 100},
                                            {-1, 1},     {-100, 100}, {0, 1e3}};
+static_assert(sizeof(kClosureRanges) / sizeof(kClosureRanges[0]) == kClosureColumns,
+              "one range per closure column");
 constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
 constexpr ClosureRange kTaperAngleRange{1, 89}; ///< degrees, as channel/taper angle
 
@@ -75,6 +79,7 @@ const std::vector<std::string>& ClosureTable::column_names() {
                                               "mobility_coupling",
                                               "small_overburden_rate",
                                               "overburden_reference_thickness"};
+  if (names.size() != kClosureColumns) throw std::logic_error("closure column names");
   return names;
 }
 
@@ -83,7 +88,7 @@ double ClosureValues::small_overburden_factor(double h_big) const {
   // Clamped so that phi and 1/sqrt(phi) stay finite however thick the layer.
   return std::exp(
       std::clamp(-small_overburden_rate * (std::max(h_big, 0.0) - overburden_reference_thickness),
-                 -600.0, 600.0));
+                 -kOverburdenExponentLimit, kOverburdenExponentLimit));
 }
 
 double* closure_value(ClosureValues& v, const std::string& column) {

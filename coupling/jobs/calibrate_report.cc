@@ -191,11 +191,10 @@ std::string calibration_csv(const CalibrationReport& r) {
 
 std::string runs_csv(const CalibrationReport& r) {
   std::ostringstream s;
-  s << "frequency,force_big,force_small,big_fill,drift_big,drift_big_error,drift_small,drift_small_"
-       "error,"
-       "diffusion_big,diffusion_big_error,diffusion_small,diffusion_small_error,push_big,"
-       "push_big_error,push_small,push_small_error,pressure,pressure_error,from_cycle,"
-       "to_cycle,source,key,seconds,cost,warnings\n";
+  s << "frequency,force_big,force_small,big_fill,drift_big,drift_big_error,drift_small,"
+       "drift_small_error,diffusion_big,diffusion_big_error,diffusion_small,"
+       "diffusion_small_error,push_big,push_big_error,push_small,push_small_error,pressure,"
+       "pressure_error,from_cycle,to_cycle,source,key,seconds,cost,warnings\n";
   for (const auto& run : r.runs) {
     const auto& m = run.measured;
     s << csv_number(run.point.rpm) << "," << csv_number(run.point.force_big) << ","
