@@ -42,6 +42,12 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
     throw ParameterError(
         "verification/profile kernel width = " + format_number(verification_.profile_kernel_width) +
         " d_s: allowed (0, L_t/2 = " + format_number(0.5 * length) + "] d_s");
+  if (verification_.pressure &&
+      verification_.pressure_averaging_cycles > prediction().observation_cycles)
+    throw ParameterError("verification/pressure averaging cycles = " +
+                         format_number(verification_.pressure_averaging_cycles) +
+                         ": allowed at most prediction/observation cycles = " +
+                         format_number(prediction().observation_cycles));
   steps_per_collision_ = verification_.steps_per_collision > 0
                              ? verification_.steps_per_collision
                              : std::stoi(scene_.at("calibration/steps per collision"));
@@ -50,7 +56,8 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
   for (double rpm : {frequencies().front(), frequencies().back()}) {
     try {
       locate_cached_dem(full_run_overrides(scene_, rpm, 1, prediction().observation_cycles,
-                                           normal_stiffness_, steps_per_collision_),
+                                           normal_stiffness_, steps_per_collision_,
+                                           verification_.pressure),
                         verification_.cache_directory);
     } catch (const ParameterError& e) {
       throw ParameterError("the full DEM run at " + format_number(rpm) + " rpm: " + e.what());
@@ -110,15 +117,19 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   auto measure = [&](FullRun& r, bool cached_only) {
     char label[80];
     std::snprintf(label, sizeof label, "full DEM run at N = %g rpm, seed %d", r.rpm, r.seed);
-    r.run = run_cached_dem(
-        full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_, steps_per_collision_),
-        verification_.cache_directory, cycles, cached_only, label);
-    r.series = io::read_time_series_h5((r.run.dir / "time_series.h5").string(),
-                                       {"cycle", "sigma_s", "small_centroid", "big_centroid"});
+    r.run = run_cached_dem(full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_,
+                                              steps_per_collision_, verification_.pressure),
+                           verification_.cache_directory, cycles, cached_only, label);
+    std::vector<std::string> columns{"cycle", "sigma_s", "small_centroid", "big_centroid"};
+    if (verification_.pressure)
+      columns.insert(columns.end(), {"pressure_gradient", "scaled_pressure_gradient"});
+    r.series = io::read_time_series_h5((r.run.dir / "time_series.h5").string(), columns);
     const double averaging = verification_.averaging_cycles;
     r.sigma = final_value(r.series, "sigma_s", cycles, averaging);
     r.small_centroid = final_value(r.series, "small_centroid", cycles, averaging);
     r.big_centroid = final_value(r.series, "big_centroid", cycles, averaging);
+    if (verification_.pressure)
+      r.pressure = final_pressure(r.series, cycles, verification_.pressure_averaging_cycles);
   };
   // Round robin; then each rank reads the others' runs from the cache.
   std::vector<double> shared(3 * runs.size(), 0.0); // source code, seconds, cycles run
@@ -268,20 +279,25 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   csv << "frequency,dem_sigma_mean,dem_sigma_error,dem_sigma_sd,seeds,model_sigma,"
          "model_sigma_p16,model_sigma_p84,difference,z,dem_small_centroid,"
          "dem_small_centroid_error,model_small_centroid,dem_big_centroid,dem_big_centroid_error,"
-         "model_big_centroid,profile_rms_big,profile_rms_small\n";
+         "model_big_centroid,profile_rms_big,profile_rms_small,dem_pressure_gradient,"
+         "dem_pressure_gradient_error,model_pressure_gradient,dem_kappa,dem_kappa_error,"
+         "model_kappa\n";
   std::vector<double> dem_mean, differences;
   double max_z = 0;
   int compared = 0; ///< frequencies with a z (a scatter to compare within)
   int direction_agrees = 0;
   for (std::size_t i = 0; i < rpm.size(); ++i) {
-    std::vector<double> sigma, small_centroid, big_centroid;
+    std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa;
     for (const auto& r : runs)
       if (r.rpm == rpm[i]) {
         sigma.push_back(r.sigma);
         small_centroid.push_back(r.small_centroid);
         big_centroid.push_back(r.big_centroid);
+        gradient.push_back(r.pressure.gradient);
+        kappa.push_back(r.pressure.kappa);
       }
     const SeedStatistics s = seed_statistics(sigma);
+    const SeedStatistics pg = seed_statistics(gradient), pk = seed_statistics(kappa);
     const SeedStatistics ys = seed_statistics(small_centroid), yb = seed_statistics(big_centroid);
     const LayerProfile& profile = nominal_.points[i].observed_profile;
     const double model = nominal_.points[i].sigma_observed;
@@ -307,16 +323,19 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
         << number(profile_centroid(profile.y, profile.h_small, profile.width)) << ","
         << number(yb.mean) << "," << number(yb.error) << ","
         << number(profile_centroid(profile.y, profile.h_big, profile.width)) << ","
-        << number(rms_big[i]) << "," << number(rms_small[i]) << "\n";
+        << number(rms_big[i]) << "," << number(rms_small[i]) << "," << number(pg.mean) << ","
+        << number(pg.error) << "," << number(nominal_.points[i].pressure_gradient_observed) << ","
+        << number(pk.mean) << "," << number(pk.error) << ","
+        << number(nominal_.points[i].kappa_observed) << "\n";
   }
-  runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key\n";
+  runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key,pressure_gradient,kappa\n";
   double dem_seconds = 0;
   for (const auto& r : runs) {
     const double seconds = r.run.recorded_seconds; // also a cached run's cost
     dem_seconds += seconds;
     runs_csv << number(r.rpm) << "," << r.seed << "," << number(r.sigma) << "," << r.run.source
-             << "," << number(seconds) << "," << number(r.run.cycles_run) << "," << r.run.key
-             << "\n";
+             << "," << number(seconds) << "," << number(r.run.cycles_run) << "," << r.run.key << ","
+             << number(r.pressure.gradient) << "," << number(r.pressure.kappa) << "\n";
   }
   out.write("verification.csv", csv.str());
   out.write("verification_runs.csv", runs_csv.str());
@@ -345,6 +364,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"normal_stiffness", normal_stiffness_},
                        {"steps_per_collision", steps_per_collision_},
                        {"averaging_cycles", verification_.averaging_cycles},
+                       {"pressure", verification_.pressure},
                        {"cache_directory", verification_.cache_directory},
                        {"optimal_frequency_dem", dem_best},
                        {"optimal_frequency_model", nominal_.best_observed},
@@ -414,6 +434,16 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     for (const auto& c : table)
       md << "| " << c[0] << " | " << c[10] << " +- " << c[11] << " | " << c[12] << " | " << c[13]
          << " +- " << c[14] << " | " << c[15] << " | " << c[17] << " | " << c[16] << " |\n";
+    if (verification_.pressure) {
+      md << "\nInterfacial pressure gradient P' [rho_s g] and kappa = rho_s A omega^2 / P' (DEM: "
+            "the seeds' mean of each run's over the last "
+         << number(verification_.pressure_averaging_cycles)
+         << " cycle(s); model: at the observation time):\n\n"
+            "| N [rpm] | P' DEM | P' model | kappa DEM | kappa model |\n|---|---|---|---|---|\n";
+      for (const auto& c : table)
+        md << "| " << c[0] << " | " << c[18] << " +- " << c[19] << " | " << c[20] << " | " << c[21]
+           << " +- " << c[22] << " | " << c[23] << " |\n";
+    }
     md << "\nCosts: full DEM " << number(dem_seconds)
        << " s (all runs, wall time on their threads), model " << number(nominal_seconds_)
        << " s for the nominal sweep, calibration " << number(calibration_seconds)

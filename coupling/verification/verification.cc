@@ -30,6 +30,13 @@ void VerificationParameters::declare(ParameterRegistry& r) {
         "h_b(y), h_s(y) along the axis (profiles.csv): wider than a big grain, so that one "
         "snapshot's graininess averages out, narrower than a section, so that the profile's "
         "shape stays. At most half the channel length.");
+  r.add("pressure", pressure,
+        "The full runs also measure the interfacial pressure (diagnostics/pressure), and "
+        "verification.csv compares their P' and kappa with the model's at the observation "
+        "time. Part of each run's cache key: runs made without it are not reused.");
+  r.add("pressure averaging cycles", pressure_averaging_cycles, "cycles", 0.05, 1e4,
+        "P' and kappa of a run: the mean over this many cycles before prediction/observation "
+        "cycles (P' fluctuates from cycle to cycle). At most the observation time.");
   r.add_text("cache directory", cache_directory,
              "Folder of the full runs, one per frequency and seed, named by a hash of its "
              "parameters: a rerun finds them, a killed verification continues them.");
@@ -45,7 +52,7 @@ std::string number(double v) {
 
 std::vector<std::string> full_run_overrides(const ParameterValues& scene, double rpm, int seed,
                                             double cycles, double normal_stiffness,
-                                            int steps_per_collision) {
+                                            int steps_per_collision, bool pressure) {
   std::vector<std::string> o;
   for (const auto& [name, value] : scene)
     if (name.rfind("calibration/", 0) != 0 && name != "output/directory")
@@ -58,6 +65,7 @@ std::vector<std::string> full_run_overrides(const ParameterValues& scene, double
   set("contact/normal stiffness", number(normal_stiffness));
   set("integration/steps per collision", std::to_string(steps_per_collision));
   set("diagnostics/segregation", "true");
+  if (pressure) set("diagnostics/pressure", "true");
   set("run/cycles", number(cycles));
   // Checkpoints every 5 cycles: a killed verification loses at most that much of a run.
   set("run/checkpoint interval", "5");
@@ -73,6 +81,17 @@ double final_value(const dem::TimeSeries& series, const std::string& column, dou
     throw std::runtime_error("the run's time series has no " + column + " in cycles [" +
                              number(end_cycle - averaging) + ", " + number(end_cycle) + "]");
   return v;
+}
+
+PressureMeasure final_pressure(const dem::TimeSeries& series, double end_cycle, double averaging) {
+  PressureMeasure p;
+  if (series.column("pressure_gradient") < 0 || series.column("scaled_pressure_gradient") < 0)
+    return p;
+  p.gradient = series.window_mean("pressure_gradient", end_cycle - averaging, end_cycle + 1e-6);
+  const double scaled =
+      series.window_mean("scaled_pressure_gradient", end_cycle - averaging, end_cycle + 1e-6);
+  p.kappa = std::isfinite(scaled) && scaled != 0 ? 1 / scaled : NAN;
+  return p;
 }
 
 dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const Experiment& e,

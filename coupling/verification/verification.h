@@ -10,6 +10,7 @@
 #include "dem/layer_profile.h"
 #include "dem/run.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct VerificationParameters {
   int steps_per_collision = 0;     ///< dt = t_c / this; 0: the calibration's
   double averaging_cycles = 1;     ///< sigma_s averaged over the last this many cycles
   double profile_kernel_width = 2; ///< [d_s], of the DEM's layer profiles
+  bool pressure = false;           ///< the full runs measure P' and kappa (diagnostics/pressure)
+  double pressure_averaging_cycles = 20; ///< P', kappa averaged over the last this many cycles
   std::string cache_directory = "ratchet-verification-cache";
   void declare(ParameterRegistry& r);
 };
@@ -28,10 +31,20 @@ struct VerificationParameters {
 /// The overrides of one full run: every parameter of the calibrated scene (the calibration's
 /// parameters.prm less its calibration section), at `rpm`, initial state/seed = `seed`,
 /// `cycles` long, with the given k_n and steps per collision, checkpoints every 5 cycles and no
-/// particle snapshots.
+/// particle snapshots; with `pressure`, the interfacial-pressure diagnostic on (without, the
+/// scene's setting: the overrides, and so the cache keys, are those of runs made before).
 std::vector<std::string> full_run_overrides(const ParameterValues& scene, double rpm, int seed,
                                             double cycles, double normal_stiffness,
-                                            int steps_per_collision);
+                                            int steps_per_collision, bool pressure = false);
+
+/// P' and kappa of a run with the pressure diagnostic at `end_cycle`: P' the mean of its
+/// samples over the last `averaging` cycles, kappa = 1 / the mean scaled gradient there (the
+/// kappa of the mean P', as the DEM's summary.json gives it; the mean of kappa would be
+/// dominated by nearly flat samples). NaN where the series has no such values.
+struct PressureMeasure {
+  double gradient = NAN, kappa = NAN;
+};
+PressureMeasure final_pressure(const dem::TimeSeries& series, double end_cycle, double averaging);
 
 /// A column of a run's time series at `end_cycle` (sigma_s, a centroid): the mean over its
 /// samples in the last `averaging` cycles (the bed sloshes, so they oscillate within a cycle).

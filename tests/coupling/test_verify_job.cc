@@ -8,6 +8,7 @@
 #include "tests/coupling/calibration_folder.h"
 #include "tests/coupling/quiet_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +36,15 @@ TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
   for (double c = 0; c <= 10.01; c += 0.5) t.rows.push_back({c, c});
   EXPECT_NEAR(final_value(t, "sigma_s", 10, 1), 9.5, 1e-12);
   EXPECT_THROW(final_value(t, "sigma_s", 30, 1), std::runtime_error);
+  // P' = 0.03 + 0.01 cycle: its mean over cycles [8, 10] is 0.12; kappa is 1 / the mean scaled
+  // gradient (half of P' here: 1 / 0.06), not the mean of 1 / scaled. Without the columns: NaN.
+  EXPECT_TRUE(std::isnan(final_pressure(t, 10, 2).gradient));
+  t.columns.insert(t.columns.end(), {"pressure_gradient", "scaled_pressure_gradient"});
+  for (auto& row : t.rows)
+    row.insert(row.end(), {0.03 + 0.01 * row[0], 0.5 * (0.03 + 0.01 * row[0])});
+  const PressureMeasure p = final_pressure(t, 10, 2);
+  EXPECT_NEAR(p.gradient, 0.12, 1e-12);
+  EXPECT_NEAR(p.kappa, 1 / 0.06, 1e-9);
 }
 
 int verify(const std::vector<std::string>& overrides, const fs::path& out) {
@@ -58,6 +68,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
            "prediction/resamples=0", "prediction/observation cycles=1", "time/end time=20000",
            "sweep/frequencies=100, 110", "verification/seeds=2",
            "verification/averaging cycles=0.25", "model/cells per section=40",
+           "verification/pressure=true", "verification/pressure averaging cycles=0.5",
            "verification/cache directory=" + (dir / "cache").string()})
     o.push_back(s);
   ASSERT_EQ(verify(o, dir / "out"), 0);
@@ -67,29 +78,49 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   EXPECT_EQ(s["verification"]["runs"]["ran"].get<int>(), 4);
   EXPECT_EQ(s["verification"]["normal_stiffness"].get<double>(), 1e5); // the calibration's
 
-  // verification.csv: each frequency's DEM mean is the mean of its two runs.
+  // verification.csv: each frequency's DEM mean of sigma_s and of P' is the mean of its two
+  // runs'; the model's P' is the prediction's at the observation time.
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> v;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) v.push_back(cell);
+    return v;
+  };
   std::istringstream runs(testing::read_text(dir / "out" / "verification_runs.csv"));
   std::string line;
   std::getline(runs, line);
-  std::map<double, std::vector<double>> sigma;
+  std::map<double, std::vector<double>> sigma, gradient;
   while (std::getline(runs, line)) {
-    double rpm, seed, value;
-    char comma;
-    std::istringstream row(line);
-    row >> rpm >> comma >> seed >> comma >> value;
-    sigma[rpm].push_back(value);
+    const auto v = cells(line);
+    ASSERT_EQ(v.size(), 9u) << line;
+    sigma[std::stod(v[0])].push_back(std::stod(v[2]));
+    gradient[std::stod(v[0])].push_back(std::stod(v[7]));
+    EXPECT_TRUE(std::isfinite(std::stod(v[7]))) << "no P' measured: " << line;
   }
   ASSERT_EQ(sigma.size(), 2u);
+  std::map<double, double> model_gradient;
+  {
+    std::istringstream p(testing::read_text(dir / "out" / "prediction.csv"));
+    std::getline(p, line);
+    const auto header = cells(line);
+    const auto at = std::find(header.begin(), header.end(), "pressure_gradient_observed");
+    ASSERT_NE(at, header.end());
+    while (std::getline(p, line)) {
+      const auto v = cells(line);
+      model_gradient[std::stod(v[0])] = std::stod(v[static_cast<std::size_t>(at - header.begin())]);
+    }
+  }
   std::istringstream table_rows(testing::read_text(dir / "out" / "verification.csv"));
   std::getline(table_rows, line);
+  EXPECT_EQ(cells(line).size(), 24u);
   int rows = 0;
   while (std::getline(table_rows, line)) {
-    double rpm, mean;
-    char comma;
-    std::istringstream row(line);
-    row >> rpm >> comma >> mean;
+    const auto v = cells(line);
+    const double rpm = std::stod(v[0]), mean = std::stod(v[1]), dem_p = std::stod(v[18]);
     ASSERT_EQ(sigma[rpm].size(), 2u);
     EXPECT_NEAR(mean, 0.5 * (sigma[rpm][0] + sigma[rpm][1]), 1e-7 * (1 + std::abs(mean)));
+    EXPECT_NEAR(dem_p, 0.5 * (gradient[rpm][0] + gradient[rpm][1]), 1e-7 * (1 + std::abs(dem_p)));
+    EXPECT_NEAR(std::stod(v[20]), model_gradient[rpm], 1e-7 * (1 + std::abs(model_gradient[rpm])));
     ++rows;
   }
   EXPECT_EQ(rows, 2);
@@ -149,6 +180,12 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   EXPECT_EQ(testing::read_text(dir / "again" / "verification.csv"), first);
   const io::Json again = io::read_json((dir / "again" / "summary.json").string());
   EXPECT_EQ(again["verification"]["runs"]["ran"].get<int>(), 0);
+
+  // A pressure window longer than the runs: a parameter error before any run.
+  std::vector<std::string> long_window = o;
+  long_window.push_back("verification/pressure averaging cycles=2");
+  EXPECT_EQ(verify(long_window, dir / "bad"), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
 
   // Without the calibration's scene beside the table: a parameter error, nothing written.
   fs::remove(dir / "calibration" / "parameters.prm");
