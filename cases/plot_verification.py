@@ -61,12 +61,10 @@ def main():
     fig.tight_layout()
     save(fig, os.path.join(args.output_dir, "verification.png"))
 
-    history = read_rows(os.path.join(args.output_dir, "history.csv")) or []
-    frequencies = sorted({number(r["frequency"]) for r in history})
-    if frequencies:
-        fig, axes = panel_grid(len(frequencies))
-        for ax, f in zip(axes.flat, frequencies):
-            mine = [r for r in history if number(r["frequency"]) == f]
+    history = by_frequency(read_rows(os.path.join(args.output_dir, "history.csv")))
+    if history:
+        fig, axes = panel_grid(len(history))
+        for ax, (f, mine) in zip(axes.flat, history):
             cycle = [number(r["cycle"]) for r in mine]
             dem = [number(r["dem_sigma_mean"]) for r in mine]
             err = [number(r["dem_sigma_error"]) for r in mine]
@@ -75,15 +73,13 @@ def main():
             ax.plot(cycle, dem, "-", color="k", label="DEM mean")
             error_band(ax, cycle, dem, err, "0.5", 0.3)
             ax.set_title(f"N = {f:g} rpm", fontsize=8)
-        finish_grid(fig, axes, len(frequencies), "cycle", "σ_s", 7,
+        finish_grid(fig, axes, len(history), "cycle", "σ_s", 7,
                     os.path.join(args.output_dir, "history.png"))
 
-    profiles = read_rows(os.path.join(args.output_dir, "profiles.csv")) or []
-    frequencies = sorted({number(r["frequency"]) for r in profiles})
-    if frequencies:
-        fig, axes = panel_grid(len(frequencies))
-        for ax, f in zip(axes.flat, frequencies):
-            mine = [r for r in profiles if number(r["frequency"]) == f]
+    profiles = by_frequency(read_rows(os.path.join(args.output_dir, "profiles.csv")))
+    if profiles:
+        fig, axes = panel_grid(len(profiles))
+        for ax, (f, mine) in zip(axes.flat, profiles):
             y = [number(r["y"]) for r in mine]
             for layer, colour, name in (("big", "C0", "h_b"), ("small", "C3", "h_s")):
                 ax.plot(y, [number(r[f"model_h_{layer}"]) for r in mine], "-", color=colour,
@@ -93,9 +89,16 @@ def main():
                 ax.plot(y, dem, "--", color=colour, label=f"{name} DEM")
                 error_band(ax, y, dem, err, colour, 0.2)
             ax.set_title(f"N = {f:g} rpm", fontsize=8)
-        finish_grid(fig, axes, len(frequencies), "y [d_s]", "h [d_s]", 6,
+        finish_grid(fig, axes, len(profiles), "y [d_s]", "h [d_s]", 6,
                     os.path.join(args.output_dir, "profiles.png"))
     return 0
+
+
+def by_frequency(rows):
+    """[(N, the rows at N)] in increasing N, the rows in file order (none: [])."""
+    rows = rows or []
+    return [(f, [r for r in rows if number(r["frequency"]) == f])
+            for f in sorted({number(r["frequency"]) for r in rows})]
 
 
 def error_band(ax, x, values, errors, colour, alpha):

@@ -83,12 +83,15 @@ const std::vector<std::string>& ClosureTable::column_names() {
   return names;
 }
 
+double ClosureValues::small_overburden_exponent(double h_big) const {
+  return -small_overburden_rate * (std::max(h_big, 0.0) - overburden_reference_thickness);
+}
+
 double ClosureValues::small_overburden_factor(double h_big) const {
   if (small_overburden_rate == 0) return 1;
   // Clamped so that phi and 1/sqrt(phi) stay finite however thick the layer.
-  return std::exp(
-      std::clamp(-small_overburden_rate * (std::max(h_big, 0.0) - overburden_reference_thickness),
-                 -kOverburdenExponentLimit, kOverburdenExponentLimit));
+  return std::exp(std::clamp(small_overburden_exponent(h_big), -kOverburdenExponentLimit,
+                             kOverburdenExponentLimit));
 }
 
 double* closure_value(ClosureValues& v, const std::string& column) {

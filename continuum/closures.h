@@ -31,6 +31,8 @@ struct ClosureValues {
   /// exp(-beta (max(h_b, 0) - h_ref)): the factor on m_s and D_s under a big layer h_b thick
   /// (1 for beta = 0). D_s/m_s, the remixing potential's weight, does not change with it.
   double small_overburden_factor(double h_big) const;
+  /// -beta (max(h_b, 0) - h_ref): ln of that factor before its clamp.
+  double small_overburden_exponent(double h_big) const;
   /// |ln factor| at most this, so that the factor and 1/sqrt of it stay finite.
   static constexpr double kOverburdenExponentLimit = 600;
 

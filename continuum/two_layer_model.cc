@@ -165,19 +165,17 @@ TwoLayerModel::Overburden TwoLayerModel::overburden(const Vector& h, const Edge&
   const double rate = c_.small_overburden_rate;
   if (rate == 0) return {};
   const double Hb = 0.5 * (h[index(big_layer, e.i)] + h[index(big_layer, e.j)]);
-  const double factor = c_.small_overburden_factor(Hb);
   // No slope where h_b is clamped at 0 or the factor at its bounds (closures.cc).
-  const bool sloped =
-      Hb > 0 && std::abs(std::log(factor)) < ClosureValues::kOverburdenExponentLimit;
-  return {factor, sloped ? -0.5 * rate : 0.0};
+  const bool sloped = Hb > 0 && std::abs(c_.small_overburden_exponent(Hb)) <
+                                    ClosureValues::kOverburdenExponentLimit;
+  return {c_.small_overburden_factor(Hb), sloped ? -0.5 * rate : 0.0};
 }
 
-TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Layer l,
-                                                           const Edge& e) const {
+TwoLayerModel::CrossCoupling TwoLayerModel::cross_coupling(const Vector& h, Layer l, const Edge& e,
+                                                           const Overburden& ob) const {
   double a = cross_scale_[l];
   if (a == 0) return {};
   // a_b ~ sqrt(m_s), a_s ~ 1/sqrt(m_s): with the overburden, sqrt(phi) and 1/sqrt(phi).
-  const Overburden ob = overburden(h, e);
   const double a_dlog = (l == big_layer ? 0.5 : -0.5) * ob.dlog; // d ln a / d h_b at a node
   if (ob.factor != 1) a *= l == big_layer ? std::sqrt(ob.factor) : 1 / std::sqrt(ob.factor);
   const Layer o = other(l);
@@ -247,8 +245,9 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
     const double m0 = mobility(l);
     if (m0 == 0) continue;
     for (const Edge& e : edges_) {
-      const double m = l == small_layer ? m0 * overburden(h, e).factor : m0;
-      const double xi = driving_difference(mu_, l, e, cross_coupling(h, l, e).g);
+      const Overburden ob = overburden(h, e); // once per edge: the flux and the cross scale
+      const double m = l == small_layer ? m0 * ob.factor : m0;
+      const double xi = driving_difference(mu_, l, e, cross_coupling(h, l, e, ob).g);
       const UpwindWeights u = upwind(xi, upwind_width_);
       const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
@@ -283,11 +282,12 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
     const double cross_o = l == big_layer ? Kg * c_.pressure_ratio() : Kg;
     for (const Edge& e : edges_) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
-      const CrossCoupling g = cross_coupling(h, l, e);
+      const Overburden ob = overburden(h, e);
+      const CrossCoupling g = cross_coupling(h, l, e, ob);
       const UpwindWeights u = upwind(driving_difference(mu_, l, e, g.g), upwind_width_);
       const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
-      const Overburden ob = l == small_layer ? overburden(h, e) : Overburden{};
-      const double a = m0 * ob.factor * e.k;
+      // The overburden scales the bottom layer's own mobility only.
+      const double a = m0 * (l == small_layer ? ob.factor : 1.0) * e.k;
       // d xi / du for u = h_l,i  h_l,j  h_o,i  h_o,j, xi = dmu_l + g dmu_o.
       const double dmu_o = mu_[o][e.i] - mu_[o][e.j];
       const double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross,
@@ -300,7 +300,7 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       // Grouped as without the coupling, so that chi = 0 gives the uncoupled Jacobian bit for bit.
       double dF[4] = {a * (up * dxi[0] + u.i), a * (up * dxi[1] - u.j), a * up * dxi[2],
                       a * up * dxi[3]};
-      if (ob.dlog != 0) { // the bottom layer's mobility depends on the top layer (cols 2, 3)
+      if (l == small_layer && ob.dlog != 0) { // m_s depends on the top layer (cols 2, 3)
         const double flux = a * (u.i * hi - u.j * hj);
         dF[2] += flux * ob.dlog, dF[3] += flux * ob.dlog;
       }

@@ -131,7 +131,6 @@ private:
     double g = 0;
     double dg[4] = {0, 0, 0, 0};
   };
-  CrossCoupling cross_coupling(const Vector& h, Layer l, const Edge& e) const;
   /// The bottom layer's overburden factor phi = exp(-beta (H_b - h_ref)) on an edge (H_b its
   /// mean h_b), which multiplies m_s (and so D_s: the entropy weight D_s/m_s stays), and
   /// d ln phi / d h_b at either node of the edge.
@@ -139,6 +138,8 @@ private:
     double factor = 1, dlog = 0;
   };
   Overburden overburden(const Vector& h, const Edge& e) const;
+  /// `ob`: the edge's overburden(h, e), which scales the cross scales by sqrt(phi)^(+-1).
+  CrossCoupling cross_coupling(const Vector& h, Layer l, const Edge& e, const Overburden& ob) const;
   void potentials(const Vector& h) const; ///< both layers' mu at the nodes, into mu_
   double driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l, const Edge& e,
                             double coupling) const;

@@ -108,7 +108,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   ranks::barrier();
   std::vector<FullRun> runs;
   for (double n : frequencies())
-    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0});
+    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0, {}});
   if (talk)
     std::printf("Ratchet verify: %zu frequencies x %d seed(s) of full DEM on %d rank(s), %g "
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
