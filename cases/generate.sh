@@ -13,6 +13,10 @@ gen() { # gen FILE --set ... : write FILE from the defaults plus the overrides
   "$ratchet" parameters --set "integration/skin=0.3" "$@" > "$out.tmp" && mv "$out.tmp" "$out"
 }
 gen default/default.prm --set "output/directory=run-default"
+# The default scene's taper variants, as the paper varies alpha (appendix A): section length,
+# lower width and fill per unit area fixed, grains scaled with the section area (l_w + u_w).
+gen default/alpha75.prm --set "channel/taper angle=75" --set "grains/small count=364" \
+    --set "grains/big count=132" --set "output/directory=run-default-alpha75"
 
 # The paper's channels (appendix A): l_w = 14, L_s = 25.115, 5 sections, [u_w, n_s, n_b].
 paper=(--set "channel/section length=25.115" --set "channel/lower width=14"

@@ -130,8 +130,17 @@ std::array<double, 2> ClosureValues::push_for_free_drift(double c_big, double c_
 }
 
 ClosureTable ClosureTable::read_csv(const std::string& path) {
+  std::ifstream in = open_input_file("closures/table file = " + printable_line(path, 1000), path);
+  return read(in, path);
+}
+
+ClosureTable ClosureTable::read_text(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  return read(in, name);
+}
+
+ClosureTable ClosureTable::read(std::istream& in, const std::string& path) {
   const std::string what = "closures/table file = " + printable_line(path, 1000);
-  std::ifstream in = open_input_file(what, path);
   ClosureTable t;
   t.path_ = path;
   std::string line;
@@ -230,8 +239,9 @@ ClosureValues ClosureTable::at(double rpm, double alpha_deg, ClosureValues v) co
       w = std::clamp((alpha_deg - groups_[k].angle) / (groups_[k + 1].angle - groups_[k].angle),
                      0.0, 1.0);
   }
-  const std::vector<double> a = at_group(groups_[k], rpm);
-  const std::vector<double> b = w > 0 ? at_group(groups_[k + 1], rpm) : a;
+  // A group of weight 0 is not evaluated: its frequency range does not apply.
+  const std::vector<double> a = w < 1 ? at_group(groups_[k], rpm) : at_group(groups_[k + 1], rpm);
+  const std::vector<double> b = w > 0 && w < 1 ? at_group(groups_[k + 1], rpm) : a;
   for (std::size_t c = 0; c < columns_.size(); ++c)
     closure_field(v, columns_[c]) = a[c] + w * (b[c] - a[c]);
   return v;
@@ -291,6 +301,11 @@ void ClosureParameters::load(const std::string& base_dir) {
   std::filesystem::path p(table_file);
   if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
   table_.push_back(ClosureTable::read_csv(p.string()));
+}
+
+void ClosureParameters::use_table(ClosureTable t) {
+  source = "table";
+  table_.assign(1, std::move(t));
 }
 
 ClosureValues ClosureParameters::at_frequency(double rpm) const {

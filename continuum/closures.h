@@ -7,6 +7,7 @@
 #include "coupling/base/parameter_registry.h"
 
 #include <array>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,8 @@ class ClosureTable {
 public:
   /// Throws std::invalid_argument naming the file, the line and what is wrong.
   static ClosureTable read_csv(const std::string& path);
+  /// The same from text: `name` stands for the file in messages.
+  static ClosureTable read_text(const std::string& csv, const std::string& name);
   /// `base` with every tabulated closure replaced by its value at `rpm` and taper angle
   /// `alpha_deg` (ignored by a table without angles).
   ClosureValues at(double rpm, double alpha_deg, ClosureValues base) const;
@@ -82,6 +85,7 @@ private:
     std::vector<std::vector<double>> rows; ///< rows[k][c]: column c at rpm[k]
   };
   std::vector<double> at_group(const Group& g, double rpm) const;
+  static ClosureTable read(std::istream& in, const std::string& name);
   std::string path_;
   bool has_angles_ = false;
   std::vector<int> columns_; ///< index into column_names() of each data column
@@ -105,6 +109,8 @@ struct ClosureParameters {
   /// Reads the table if source = table (relative paths from `base_dir`). Throws
   /// std::invalid_argument naming the parameter or the file.
   void load(const std::string& base_dir = "");
+  /// Use a table built in memory (source = table; table file names it in messages only).
+  void use_table(ClosureTable t);
   /// The closures in effect at `rpm` (table interpolated, thresholds applied). Throws
   /// std::invalid_argument naming the parameters when r > 1 (ill-posed) or rpm lies outside
   /// the table.

@@ -25,6 +25,9 @@ add_library(ratchet_coupling
   dem_run.cc
   experiment.cc
   prediction/prediction.cc
+  sweep/calibration_coverage.cc
+  sweep/design_space.cc
+  sweep/paper_findings.cc
   verification/verification.cc
 )
 ratchet_use_dealii(ratchet_coupling)
@@ -41,6 +44,7 @@ add_library(ratchet_jobs
   jobs/job.cc
   jobs/output_folder.cc
   jobs/predict_job.cc
+  jobs/sweep_job.cc
   jobs/verify_job.cc
 )
 ratchet_use_dealii(ratchet_jobs)

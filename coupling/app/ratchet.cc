@@ -5,6 +5,7 @@
 #include "coupling/jobs/continuum_job.h"
 #include "coupling/jobs/dem_job.h"
 #include "coupling/jobs/predict_job.h"
+#include "coupling/jobs/sweep_job.h"
 #include "coupling/jobs/verify_job.h"
 #include "coupling/version.h"
 
@@ -39,7 +40,13 @@ const char* kUsage =
     "                         predict, then full DEM of the calibrated scene (parameters.prm\n"
     "                         beside TABLE) at the same frequencies, verification/seeds runs\n"
     "                         each (cached), compared at prediction/observation cycles\n"
-    "  parameters [dem|continuum|calibrate|predict|verify] [CASE.prm]\n"
+    "  sweep [CASE.prm] --closures TABLE\n"
+    "                         the calibrated model over designs: N x taper angle x offset x\n"
+    "                         sections x fill x size ratio (design sweep/...); the best design\n"
+    "                         and the paper's findings; points no calibration covers are\n"
+    "                         listed, never extrapolated (tables of one scene at several taper\n"
+    "                         angles: design sweep/closure tables)\n"
+    "  parameters [dem|continuum|calibrate|predict|verify|sweep] [CASE.prm]\n"
     "                         print the documented parameter file of a command ('dem' by\n"
     "                         default): defaults, or the case with its --set overrides\n"
     "\n"
@@ -48,7 +55,7 @@ const char* kUsage =
     "                            --set \"shaking/frequency=110\"\n"
     "  --output-dir DIR          output folder (default: output/directory of the case)\n"
     "  --threads N               OpenMP threads (same as --set integration/threads=N)\n"
-    "  --closures TABLE          predict, verify: the closure table (same as --set "
+    "  --closures TABLE          predict, verify, sweep: the closure table (same as --set "
     "closures/source=table\n"
     "                            --set \"closures/table file=TABLE\")\n"
     "  --resume                  continue the run in --output-dir from its last checkpoint\n"
@@ -90,7 +97,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (command != "dem" && command != "continuum" && command != "calibrate" &&
-        command != "predict" && command != "verify" && command != "parameters")
+        command != "predict" && command != "verify" && command != "sweep" &&
+        command != "parameters")
       return usage_error("unknown command '" + command + "'");
     ratchet::JobOptions o;
     int first = 2;
@@ -98,7 +106,7 @@ int main(int argc, char** argv) {
     if (command == "parameters" && argc > 2 &&
         (std::strcmp(argv[2], "dem") == 0 || std::strcmp(argv[2], "continuum") == 0 ||
          std::strcmp(argv[2], "calibrate") == 0 || std::strcmp(argv[2], "predict") == 0 ||
-         std::strcmp(argv[2], "verify") == 0))
+         std::strcmp(argv[2], "verify") == 0 || std::strcmp(argv[2], "sweep") == 0))
       model = argv[2], first = 3;
     for (int k = first; k < argc; ++k) {
       const std::string a = argv[k];
@@ -143,6 +151,8 @@ int main(int argc, char** argv) {
       job = std::make_unique<ratchet::PredictJob>();
     else if (model == "verify")
       job = std::make_unique<ratchet::VerifyJob>();
+    else if (model == "sweep")
+      job = std::make_unique<ratchet::SweepJob>();
     else
       job = std::make_unique<ratchet::ContinuumJob>();
     if (command == "parameters") {

@@ -4,7 +4,7 @@ ratchet_add_tests(coupling_unit_tests LABEL unit DEALII LIBS ratchet_jobs
   SOURCES test_bad_input.cc test_hdf5_output.cc test_length_unit.cc test_continuum_job.cc
           test_library_runs.cc test_dem_output.cc test_xdmf.cc test_case_validation.cc
           test_calibration_fits.cc test_calibrate_job.cc test_predict_job.cc
-          test_verify_job.cc)
+          test_verify_job.cc test_sweep_job.cc)
 
 # The executable's contract: each command line gives exactly its documented exit code.
 function(cli_test name code)

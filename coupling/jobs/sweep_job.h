@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// `ratchet sweep`: the calibrated continuum model over a design space (N x taper angle x
+// offset x sections x fill x size ratio). Each design point is covered by a calibration or
+// reported as not (never extrapolated); the covered ones run as `ratchet predict` runs one
+// frequency. sweep.csv (every point), designs.csv (per design its N_opt and best sigma_s),
+// the best design, the paper's findings checked on the covered designs, and
+// calibrate_missing.sh for what no calibration covers.
+
+#include "coupling/continuum_case.h"
+#include "coupling/jobs/job.h"
+#include "coupling/prediction/prediction.h"
+#include "coupling/sweep/calibration_coverage.h"
+#include "coupling/sweep/design_space.h"
+
+#include <string>
+#include <vector>
+
+namespace ratchet {
+
+class SweepJob : public Job {
+public:
+  void declare(ParameterRegistry& r) override;
+  std::string prepare(const std::string& case_dir, bool resuming) override;
+  std::string default_output_directory() const override { return case_.output.directory; }
+  Status run(OutputFolder& out, const JobOptions& options) override;
+
+private:
+  /// A design with its experiment and, per frequency, its coverage.
+  struct DesignPoints {
+    Design design;
+    Experiment experiment;
+    std::vector<Coverage> coverage; ///< one per frequencies_ entry
+    PredictedCurve curve;           ///< over the covered frequencies (after run)
+    std::vector<double> covered_frequencies() const;
+    std::vector<double> frequencies; ///< all of the sweep's
+    int family() const;              ///< of its covered points (-1: none)
+  };
+  std::string missing_calibrations_script() const;
+
+  ContinuumCase case_;
+  DesignSpaceParameters design_;
+  std::vector<std::string> tables_;
+  std::vector<CalibrationFamily> families_;
+  std::vector<double> frequencies_;
+  std::vector<DesignPoints> designs_;
+  int covered_points_ = 0, outside_points_ = 0;
+};
+
+} // namespace ratchet

@@ -1,0 +1,289 @@
+// SPDX-License-Identifier: MIT
+// `ratchet sweep`: designs scale their grains as the paper does, calibrations of one scene at
+// two taper angles merge into one table interpolated in alpha, a design point is covered or
+// says why not, the paper's findings are judged on constructed curves, and the job gives at
+// the calibrated design exactly what `ratchet predict` gives, lists what it cannot run, and
+// rejects bad input.
+#include "continuum/closures.h"
+#include "coupling/base/parameter_error.h"
+#include "coupling/io/json.h"
+#include "coupling/jobs/predict_job.h"
+#include "coupling/jobs/sweep_job.h"
+#include "coupling/sweep/calibration_coverage.h"
+#include "coupling/sweep/design_space.h"
+#include "coupling/sweep/paper_findings.h"
+#include "tests/coupling/calibration_folder.h"
+#include "tests/coupling/quiet_job.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sstream>
+
+namespace ratchet {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The paper's 60-degree DEM channel (appendix A): l_w = 14, L_s = 25.115, 5 sections,
+/// 5000 + 1825 grains.
+Experiment paper_channel() {
+  Experiment e;
+  e.channel.lower_width = 14, e.channel.section_length = 25.115, e.channel.sections = 5;
+  e.channel.taper_angle_deg = 60;
+  e.grains.small_count = 5000, e.grains.big_count = 1825;
+  return e;
+}
+
+TEST(DesignSpace, GrainsScaleWithTheBaseAreaAsThePaperScalesThem) {
+  // Appendix A keeps section length, lower width and fill and lists [n_s, n_b] = [6865, 2505]
+  // at 45 degrees and [3640, 1330] at 75. It rounds to about ten grains, hence 10.
+  const Experiment base = paper_channel();
+  Design d{45, 0, 1, 1.4, 5};
+  Experiment e = design_experiment(base, d);
+  EXPECT_NEAR(e.grains.small_count, 6865, 10);
+  EXPECT_NEAR(e.grains.big_count, 2505, 10);
+  d.taper_angle = 75;
+  e = design_experiment(base, d);
+  EXPECT_NEAR(e.grains.small_count, 3640, 10);
+  EXPECT_NEAR(e.grains.big_count, 1330, 10);
+  // Section 4's nine-section 45-degree channel scales with the length: 9/5 of 45 degrees'.
+  d = {45, 0, 1, 1.4, 9};
+  e = design_experiment(base, d);
+  EXPECT_NEAR(e.grains.small_count, 6865 * 9 / 5.0, 18);
+  EXPECT_EQ(e.channel.sections, 9);
+  // Fill doubles the grains; an offset makes the channel staggered; the base is unchanged.
+  d = {60, 3, 2, 1.4, 5};
+  e = design_experiment(base, d);
+  EXPECT_EQ(e.grains.small_count, 10000);
+  EXPECT_EQ(e.channel.layout, "staggered");
+  EXPECT_EQ(e.channel.offset, 3);
+  EXPECT_EQ(design_experiment(base, {60, 0, 1, 1.4, 5}).grains.big_count, 1825);
+}
+
+TEST(DesignSpace, TheGridIsEveryCombinationAndRejectsFractionalSections) {
+  DesignSpaceParameters p;
+  const Experiment base = paper_channel();
+  EXPECT_EQ(design_grid(p, base).size(), 1u); // the base design alone
+  p.taper_angles = {45, 60, 75}, p.sections = {2, 5}, p.size_ratios = {1.4, 1.8};
+  const auto grid = design_grid(p, base);
+  ASSERT_EQ(grid.size(), 12u);
+  EXPECT_EQ(grid.back().taper_angle, 75);
+  EXPECT_EQ(grid.back().size_ratio, 1.8);
+  p.sections = {2.5};
+  EXPECT_THROW(design_grid(p, base), ParameterError);
+}
+
+/// A calibration folder of the default scene at `alpha` (grains scaled to keep the fill), the
+/// shared made-up closures with the wall push times `push`; returns the table's path.
+fs::path calibration_at(const fs::path& dir, double alpha, double push, int big_extra = 0) {
+  const fs::path table = testing::write_calibration(dir);
+  const Experiment e = design_experiment(Experiment{}, {alpha, 0, 1, 1.4, 2});
+  std::ofstream(dir / "parameters.prm")
+      << "subsection channel\n  set taper angle = " << alpha << "\nend\n"
+      << "subsection grains\n  set small count = " << e.grains.small_count
+      << "\n  set big count = " << e.grains.big_count + big_extra << "\nend\n";
+  if (push != 1) { // scale both pushes
+    std::ifstream in(table);
+    std::stringstream out;
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+      std::stringstream cells(line);
+      std::string c;
+      for (int k = 0; std::getline(cells, c, ','); ++k)
+        out << (k ? "," : "") << (k == 1 || k == 2 ? std::stod(c) * push : std::stod(c));
+      out << "\n";
+    }
+    in.close();
+    std::ofstream(table) << out.str();
+  }
+  return table;
+}
+
+TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_coverage";
+  fs::remove_all(dir);
+  const fs::path t60 = calibration_at(dir / "a60", 60, 1), t75 = calibration_at(dir / "a75", 75, 2);
+  const auto families = calibration_families(read_calibrated_scenes({t75.string(), t60.string()}));
+  ASSERT_EQ(families.size(), 1u); // one scene, two angles
+  EXPECT_EQ(families[0].taper_angles, (std::vector<double>{60, 75}));
+  // Linear in alpha: half-way the push is the mean of 1x and 2x the 60-degree table's.
+  const double f60 = families[0].table.at(105, 60, {}).wall_force_big;
+  EXPECT_NEAR(families[0].table.at(105, 67.5, {}).wall_force_big, 1.5 * f60, 1e-12 * f60);
+  EXPECT_NEAR(families[0].table.at(105, 75, {}).wall_force_big, 2 * f60, 1e-12 * f60);
+
+  // At a tabulated angle only its own frequencies apply, not its neighbour's.
+  const auto t = continuum::ClosureTable::read_text(
+      "frequency,taper_angle,mobility_big\n100,60,1\n130,60,1\n80,75,2\n130,75,2\n", "t");
+  EXPECT_EQ(t.at(90, 75, {}).mobility_big, 2);
+  EXPECT_THROW(t.at(90, 70, {}), std::invalid_argument);
+  EXPECT_THROW(t.at(90, 60, {}), std::invalid_argument);
+
+  const Experiment base;
+  auto covers = [&](const Design& d, double rpm) {
+    return coverage(families, design_experiment(base, d), rpm);
+  };
+  EXPECT_EQ(covers({67.5, 0, 1, 1.4, 2}, 100).family, 0);
+  EXPECT_EQ(covers({60, 0, 1, 1.4, 7}, 100).family, 0); // sections are free: local closures
+  const Coverage below = covers({60, 0, 1, 1.4, 2}, 85);
+  EXPECT_EQ(below.family, -1);
+  EXPECT_NE(below.reason.find("shaking/frequency = 85"), std::string::npos) << below.reason;
+  EXPECT_NE(covers({45, 0, 1, 1.4, 2}, 100).reason.find("taper angle = 45"), std::string::npos);
+  EXPECT_NE(covers({60, 0, 1, 1.8, 2}, 100).reason.find("grains/size ratio"), std::string::npos);
+  EXPECT_NE(covers({60, 0, 1.5, 1.4, 2}, 100).reason.find("per base area"), std::string::npos);
+  EXPECT_NE(covers({60, 4, 1, 1.4, 2}, 100).reason.find("channel/layout"), std::string::npos);
+
+  // The fill is the same within the rounding of the counts to whole grains, not beyond.
+  const Experiment a75 = design_experiment(base, {75, 0, 1, 1.4, 2});
+  EXPECT_EQ(scene_difference(a75, base), "");
+  Experiment more = a75;
+  more.grains.big_count += 2; // 1.5 % more big grains: beyond 0.5/132 + 0.5/182
+  EXPECT_NE(scene_difference(more, base), "");
+
+  // Two tables of one scene and angle; a table without its parameters.prm; other columns.
+  EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), t60.string()})),
+               ParameterError);
+  fs::create_directories(dir / "bare");
+  fs::copy_file(t60, dir / "bare" / "closures.csv");
+  EXPECT_THROW(read_calibrated_scenes({(dir / "bare" / "closures.csv").string()}), ParameterError);
+  const fs::path narrow = calibration_at(dir / "narrow", 75, 1);
+  std::ofstream(narrow) << "frequency,wall_force_big\n100,0.01\n110,0.02\n";
+  EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), narrow.string()})),
+               ParameterError);
+}
+
+DesignResult curve(Design d, std::vector<double> sigma, double best_rpm) {
+  DesignResult r{d, {}, sigma, best_rpm, 0};
+  for (std::size_t k = 0; k < sigma.size(); ++k) r.rpm.push_back(90 + 5.0 * k);
+  r.best_sigma = *std::max_element(sigma.begin(), sigma.end());
+  return r;
+}
+
+const Finding& finding(const std::vector<Finding>& f, const std::string& name) {
+  for (const Finding& x : f)
+    if (x.name == name) return x;
+  throw std::logic_error(name);
+}
+
+TEST(PaperFindings, EachIsJudgedOnTheDesignsThatDifferOnlyInItsAxis) {
+  const Design d60{60, 0, 1, 1.4, 2};
+  Design d45 = d60, d75 = d60, sr = d60, off = d60;
+  d45.taper_angle = 45, d75.taper_angle = 75, sr.size_ratio = 1.8, off.offset = 5;
+  EXPECT_EQ(local_maxima({0.1, 0.3, 0.2}), 1);
+  EXPECT_EQ(local_maxima({0.3, 0.1, 0.2}), 2); // both ends
+  // One peak inside the range: unique; a second peak or a peak at the end: not.
+  auto f = paper_findings({curve(d60, {0.1, 0.5, 0.3}, 95)});
+  EXPECT_EQ(finding(f, "unique_optimum").verdict, "holds");
+  EXPECT_EQ(finding(f, "taper").verdict, "not checkable");
+  EXPECT_EQ(finding(f, "size_ratio").verdict, "not checkable");
+  f = paper_findings({curve(d60, {0.4, 0.2, 0.5, 0.3}, 100)});
+  EXPECT_EQ(finding(f, "unique_optimum").verdict, "does not hold");
+  f = paper_findings({curve(d60, {0.1, 0.2, 0.3}, 100)});
+  EXPECT_EQ(finding(f, "unique_optimum").verdict, "does not hold");
+  // Poorer at smaller angles: the best sigma rising with alpha holds, falling does not.
+  f = paper_findings({curve(d45, {0.1, 0.3, 0.2}, 95), curve(d60, {0.2, 0.5, 0.3}, 95),
+                      curve(d75, {0.2, 0.6, 0.3}, 95)});
+  EXPECT_EQ(finding(f, "taper").verdict, "holds");
+  f = paper_findings({curve(d45, {0.1, 0.7, 0.2}, 95), curve(d60, {0.2, 0.5, 0.3}, 95)});
+  EXPECT_EQ(finding(f, "taper").verdict, "does not hold");
+  // N_opt falling with the size ratio; an offset that improves on the regular channel.
+  f = paper_findings({curve(d60, {0.1, 0.5, 0.3}, 100), curve(sr, {0.5, 0.3, 0.1}, 92),
+                      curve(off, {0.2, 0.6, 0.3}, 95)});
+  EXPECT_EQ(finding(f, "size_ratio").verdict, "holds");
+  EXPECT_EQ(finding(f, "offset").verdict, "holds");
+  f = paper_findings({curve(d60, {0.1, 0.5, 0.3}, 92), curve(sr, {0.5, 0.3, 0.1}, 100),
+                      curve(off, {0.2, 0.4, 0.3}, 95)});
+  EXPECT_EQ(finding(f, "size_ratio").verdict, "does not hold");
+  EXPECT_EQ(finding(f, "offset").verdict, "does not hold");
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::istringstream in(testing::read_text(p));
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(SweepJob, GivesPredictsAnswerAtTheCalibratedDesignAndListsWhatItCannotRun) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_job";
+  fs::remove_all(dir);
+  const fs::path t60 = calibration_at(dir / "a60", 60, 1), t75 = calibration_at(dir / "a75", 75, 2);
+  const std::vector<std::string> base{"closures/table file=" + t60.string(), "time/end time=20000",
+                                      "sweep/frequencies=95, 105, 115"};
+  auto sweep = [&](std::vector<std::string> extra, const fs::path& out) {
+    std::vector<std::string> o = base;
+    o.insert(o.end(), extra.begin(), extra.end());
+    SweepJob job;
+    return testing::run_job_quietly(job, o, out);
+  };
+  ASSERT_EQ(sweep({}, dir / "one"), 0);
+  {
+    PredictJob predict;
+    ASSERT_EQ(
+        testing::run_job_quietly(predict,
+                                 {"closures/source=table", "closures/table file=" + t60.string(),
+                                  "time/end time=20000", "sweep/frequencies=95, 105, 115",
+                                  "prediction/resamples=0"},
+                                 dir / "predict"),
+        0);
+  }
+  // The same model on the same closures: sigma_s at the observation time bit for bit.
+  const auto s = lines(dir / "one" / "sweep.csv"), p = lines(dir / "predict" / "prediction.csv");
+  ASSERT_EQ(s.size(), 4u);
+  ASSERT_EQ(p.size(), 4u);
+  for (int k = 1; k < 4; ++k) {
+    std::vector<std::string> sc, pc;
+    std::stringstream a(s[k]), b(p[k]);
+    for (std::string c; std::getline(a, c, ',');) sc.push_back(c);
+    for (std::string c; std::getline(b, c, ',');) pc.push_back(c);
+    EXPECT_EQ(sc[8], "1");    // covered
+    EXPECT_EQ(sc[10], pc[4]); // sigma_observed
+    EXPECT_EQ(sc[9], pc[1]);  // sigma_steady
+  }
+
+  // Two angles and a size ratio nobody calibrated: an error before anything is written ...
+  const std::vector<std::string> wide{"design sweep/closure tables=" + t75.string(),
+                                      "design sweep/taper angles=60, 70, 75",
+                                      "design sweep/size ratios=1.4, 1.8"};
+  EXPECT_EQ(sweep(wide, dir / "refused"), 2);
+  EXPECT_FALSE(fs::exists(dir / "refused"));
+  // ... or, skipped, the covered ones run and the others are listed with their calibration.
+  std::vector<std::string> skip = wide;
+  skip.push_back("design sweep/outside calibration=skip");
+  ASSERT_EQ(sweep(skip, dir / "skip"), 0);
+  const io::Json j = io::read_json((dir / "skip" / "summary.json").string());
+  EXPECT_EQ(j["points"]["covered"].get<int>(), 9);
+  EXPECT_EQ(j["points"]["outside"].get<int>(), 9);
+  EXPECT_EQ(j["designs"].get<int>(), 6);
+  // The push doubles from 60 to 75 degrees: the model's answer must differ between them.
+  const auto d = lines(dir / "skip" / "designs.csv");
+  ASSERT_EQ(d.size(), 7u); // header, then alpha 60, 70, 75 x s_r 1.4, 1.8
+  auto best_sigma = [](const std::string& row) {
+    std::stringstream cells(row);
+    std::string c;
+    for (int k = 0; k <= 9; ++k) std::getline(cells, c, ',');
+    return c;
+  };
+  EXPECT_EQ(best_sigma(d[2]), "nan"); // s_r = 1.8: not run
+  EXPECT_NE(best_sigma(d[1]), best_sigma(d[5]));
+  EXPECT_NE(best_sigma(d[1]), "nan");
+  const std::string script = testing::read_text(dir / "skip" / "calibrate_missing.sh");
+  EXPECT_NE(script.find("grains/size ratio=1.8"), std::string::npos);
+  EXPECT_EQ(script.find("grains/size ratio=1.4"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "skip" / "closures_family_1.csv"));
+
+  // Bad input: no table, a fractional number of sections, a design the geometry rejects.
+  {
+    SweepJob job;
+    EXPECT_EQ(testing::run_job_quietly(job, {"time/end time=20000"}, dir / "bad"), 2);
+  }
+  EXPECT_EQ(sweep({"design sweep/sections=2.5"}, dir / "bad"), 2);
+  EXPECT_EQ(sweep({"design sweep/size ratios=9"}, dir / "bad"), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+} // namespace
+} // namespace ratchet
