@@ -15,6 +15,8 @@ gen() { # gen FILE --set ... : write FILE from the defaults plus the overrides
 gen default/default.prm --set "output/directory=run-default"
 # The default scene's taper variants, as the paper varies alpha (appendix A): section length,
 # lower width and fill per unit area fixed, grains scaled with the section area (l_w + u_w).
+gen default/alpha45.prm --set "channel/taper angle=45" --set "grains/small count=686" \
+    --set "grains/big count=250" --set "output/directory=run-default-alpha45"
 gen default/alpha75.prm --set "channel/taper angle=75" --set "grains/small count=364" \
     --set "grains/big count=132" --set "output/directory=run-default-alpha75"
 

@@ -160,9 +160,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.resume && !job->resumable()) return usage_error("--resume is for 'dem' runs only");
-    if (model != "calibrate" && model != "verify") return ratchet::run_job(*job, o);
-    // Under mpirun the calibration's and the verification's DEM runs spread over the ranks;
-    // rank 0 writes the results.
+    if (model != "calibrate" && model != "verify" && model != "sweep")
+      return ratchet::run_job(*job, o);
+    // Under mpirun the calibration's and the verification's DEM runs and the sweep's designs
+    // spread over the ranks; rank 0 writes the results.
     ratchet::ranks::Session mpi(argc, argv);
     o.output_rank = ratchet::ranks::rank() == 0;
     return ratchet::run_job(*job, o);

@@ -4,6 +4,7 @@
 #include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
+#include "coupling/calibration/ranks.h"
 #include "coupling/channel_mapping.h"
 #include "coupling/io/json.h"
 #include "coupling/sweep/paper_findings.h"
@@ -194,22 +195,42 @@ std::string SweepJob::missing_calibrations_script() const {
   return s.str();
 }
 
-Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
+int SweepJob::agree(int code) {
+  return ranks::max(code);
+}
+
+Status SweepJob::compute(const JobOptions& opt) {
+  run_designs(opt);
+  return Status::completed;
+}
+
+void SweepJob::run_designs(const JobOptions& opt) {
+  if (ranks::size() == 1) return run_designs_on_ranks(opt);
+  // A failure on one rank would leave the others waiting in the sum.
+  try {
+    run_designs_on_ranks(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ratchet: rank %d: %s\n", ranks::rank(), printable_line(e.what()).c_str());
+    ranks::abort(1);
+  }
+}
+
+void SweepJob::run_designs_on_ranks(const JobOptions& opt) {
   const double start = wall_now();
-  std::printf("Ratchet %s sweep: %zu designs x %zu frequencies, %d points covered, %d outside\n",
-              kVersion, designs_.size(), frequencies_.size(), covered_points_, outside_points_);
-  int done = 0;
+  const int rank = ranks::rank(), size = ranks::size();
+  int done = 0, mine = 0;
   for (DesignPoints& p : designs_) {
     const std::vector<double> n = p.covered_frequencies();
-    if (n.empty()) continue;
+    if (n.empty() || mine++ % size != rank) continue;
     ContinuumCase c = case_;
     c.experiment = p.experiment;
     c.closures.use_table(families_[p.family()].table);
     c.closures.taper_angle_deg = p.design.taper_angle;
     p.curve = predict_curve(c, n, design_.observation_cycles);
     done += static_cast<int>(n.size());
-    if (!opt.quiet) {
+    if (!opt.quiet && rank == 0) { // rank 0's share stands for all (round-robin)
       const double elapsed = wall_now() - start;
+      const double share = static_cast<double>(covered_points_) / size;
       double top = -1;
       for (const PredictedPoint& q : p.curve.points)
         top = std::max(top, design_.objective == "steady" ? q.sigma_steady : q.sigma_observed);
@@ -218,9 +239,57 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
                   p.design.label().c_str(),
                   design_.objective == "steady" ? p.curve.best_steady : p.curve.best_observed, top,
                   design_.objective.c_str(), done, covered_points_, clock_text(elapsed).c_str(),
-                  clock_text(elapsed / done * (covered_points_ - done)).c_str());
+                  clock_text(elapsed / done * std::max(0.0, share - done)).c_str());
     }
   }
+  if (size == 1) return;
+  // Every rank's curves to every rank: each value is set by its design's rank, 0 elsewhere.
+  const std::size_t psi = case_.output.shift_percentages.size(), per_point = 8 + psi;
+  std::vector<double> packed;
+  mine = 0;
+  for (DesignPoints& p : designs_) {
+    const std::size_t points = p.covered_frequencies().size();
+    if (points == 0) continue;
+    const bool own = mine++ % size == rank;
+    packed.push_back(own ? p.curve.best_steady : 0);
+    packed.push_back(own ? p.curve.best_observed : 0);
+    for (std::size_t k = 0; k < points; ++k) {
+      if (!own) {
+        packed.insert(packed.end(), per_point, 0.0);
+        continue;
+      }
+      const PredictedPoint& q = p.curve.points[k];
+      for (double v : {q.rpm, q.sigma_steady, q.sigma_observed, q.pressure_gradient, q.kappa,
+                       q.pressure_gradient_observed, q.kappa_observed, q.steady ? 1.0 : 0.0})
+        packed.push_back(v);
+      packed.insert(packed.end(), q.shift_steady.begin(), q.shift_steady.end());
+    }
+  }
+  ranks::sum(packed);
+  std::size_t at = 0;
+  for (DesignPoints& p : designs_) {
+    const std::size_t points = p.covered_frequencies().size();
+    if (points == 0) continue;
+    p.curve.best_steady = packed[at++], p.curve.best_observed = packed[at++];
+    p.curve.points.resize(points);
+    for (PredictedPoint& q : p.curve.points) {
+      const double* v = &packed[at];
+      q.rpm = v[0], q.sigma_steady = v[1], q.sigma_observed = v[2], q.pressure_gradient = v[3];
+      q.kappa = v[4], q.pressure_gradient_observed = v[5], q.kappa_observed = v[6];
+      q.steady = v[7] != 0;
+      q.shift_steady.assign(v + 8, v + 8 + psi);
+      at += per_point;
+    }
+  }
+}
+
+Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
+  const double start = wall_now();
+  std::printf("Ratchet %s sweep: %zu designs x %zu frequencies, %d points covered, %d outside, "
+              "%d rank(s)\n",
+              kVersion, designs_.size(), frequencies_.size(), covered_points_, outside_points_,
+              ranks::size());
+  run_designs(opt);
   const double model_seconds = wall_now() - start;
 
   // sweep.csv: every design point, covered or not.
@@ -303,6 +372,7 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
   j["designs"] = designs_.size();
   j["frequencies"] = frequencies_;
   j["points"] = {{"covered", covered_points_}, {"outside", outside_points_}};
+  j["ranks"] = ranks::size();
   if (best) {
     const Design& d = best->design;
     j["best_design"] = {{"taper_angle", d.taper_angle}, {"offset", d.offset},

@@ -24,8 +24,14 @@ public:
   std::string prepare(const std::string& case_dir, bool resuming) override;
   std::string default_output_directory() const override { return case_.output.directory; }
   Status run(OutputFolder& out, const JobOptions& options) override;
+  int agree(int code) override;
+  Status compute(const JobOptions& options) override;
 
 private:
+  /// The model over every covered design, dealt round-robin to the MPI ranks; every rank
+  /// ends with every curve.
+  void run_designs(const JobOptions& options);
+  void run_designs_on_ranks(const JobOptions& options);
   /// A design with its experiment and, per frequency, its coverage.
   struct DesignPoints {
     Design design;

@@ -37,3 +37,10 @@ add_test(NAME coupling/VerifyRanks.OneAndTwoRanksGiveTheSameComparison
                  ${CMAKE_CURRENT_BINARY_DIR}/verify_ranks)
 set_tests_properties(coupling/VerifyRanks.OneAndTwoRanksGiveTheSameComparison
                      PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
+# A design sweep spread over two MPI ranks gives the sweep of one rank.
+add_test(NAME coupling/SweepRanks.OneAndTwoRanksGiveTheSameSweep
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_ranks.sh $<TARGET_FILE:ratchet>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_ranks)
+set_tests_properties(coupling/SweepRanks.OneAndTwoRanksGiveTheSameSweep
+                     PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
