@@ -78,6 +78,10 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
   case_.closures.source = "constants";
   case_.prepare(case_dir);
   case_.closures.source = source;
+  if (design_.objective == "observed" && !(design_.observation_cycles > 0))
+    throw ParameterError("design sweep/observation cycles = 0 with design sweep/objective = "
+                         "observed: nothing has happened at t = 0 (allowed: (0, 1e7] cycles, "
+                         "or objective = steady)");
   const std::vector<CalibratedScene> scenes = read_calibrated_scenes(tables_);
   families_ = calibration_families(scenes);
 
@@ -99,6 +103,12 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
     } catch (const ParameterError& e) {
       throw ParameterError("design " + d.label() + ": " + e.what());
     }
+    if (case_.model.cells(d.sections) > 2000000)
+      throw ParameterError("design " + d.label() +
+                           ": model/cells per section x design sweep/"
+                           "sections x 2^model/refinements = " +
+                           std::to_string(case_.model.cells(d.sections)) +
+                           " cells (allowed: at most 2000000)");
     if (p.experiment.grains.small_count + p.experiment.grains.big_count == 0)
       throw ParameterError("design " + d.label() + " holds no grains (design sweep/fills)");
     for (double rpm : frequencies_) {
@@ -148,7 +158,7 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
   return text;
 }
 
-std::string SweepJob::missing_calibrations_script() const {
+std::string SweepJob::missing_calibrations_script(const fs::path& folder) const {
   // One calibration per missing scene at its taper angle, at the frequencies it lacks.
   std::map<std::string, std::pair<const DesignPoints*, std::set<double>>> missing;
   for (const DesignPoints& p : designs_)
@@ -163,33 +173,29 @@ std::string SweepJob::missing_calibrations_script() const {
       if (!m.first) m.first = &p;
       m.second.insert(frequencies_[k]);
     }
+  // The DEM settings (contact, integration, calibration protocol) of the first table's
+  // calibration; the scene is the design's, every parameter of it set.
   const std::string base =
       fs::absolute(fs::path(families_.front().tables.front()).parent_path() / "parameters.prm")
           .string();
   std::ostringstream s;
   s << "#!/bin/sh\n# Calibrations that would cover the design points this sweep could not run "
-       "(sweep.csv, covered = 0),\n# each from the first table's calibration with the design's "
-       "scene. Each is hours of DEM on\n# two cores; the sweep reads the new tables through "
-       "design sweep/closure tables.\nset -e\nratchet=${RATCHET:-ratchet}\n";
+       "(sweep.csv, covered = 0):\n# the first table's calibration settings with each missing "
+       "design's scene, at the\n# frequencies it lacks. Each is an hour or more of DEM on two "
+       "cores. Run from anywhere:\n# the calibrations land beside this script.\nset -e\n"
+       "ratchet=${RATCHET:-ratchet}\ncd \"$(dirname \"$0\")\"\n";
   int k = 0;
   std::string tables;
   for (const auto& [key, m] : missing) {
-    const Experiment& e = m.first->experiment;
     std::string rpm;
     for (double n : m.second) rpm += (rpm.empty() ? "" : ",") + number(n);
     const std::string dir = "calibration-" + std::to_string(++k);
-    s << "\n# " << m.first->design.label() << "\n\"$ratchet\" calibrate " << base
-      << " --output-dir " << dir
-      << " \\\n  --set \"channel/taper angle=" << number(e.channel.taper_angle_deg)
-      << "\" --set \"channel/layout=" << e.channel.layout
-      << "\" --set \"channel/offset=" << number(e.channel.offset)
-      << "\" \\\n  --set \"channel/sections=" << e.channel.sections
-      << "\" --set \"grains/size ratio=" << number(e.grains.size_ratio)
-      << "\" --set \"grains/small count=" << e.grains.small_count
-      << "\" --set \"grains/big count=" << e.grains.big_count
-      << "\" \\\n  --set \"channel/length unit=d_s\" --set "
-      << "\"calibration/frequencies=" << rpm << "\"\n";
-    tables += (tables.empty() ? "" : ",") + dir + "/closures.csv";
+    s << "\n# " << m.first->design.label() << "\n\"$ratchet\" calibrate \"" << base
+      << "\" --output-dir " << dir << " \\\n  --set \"calibration/frequencies=" << rpm << "\"";
+    for (const std::string& setting : scene_settings(m.first->experiment))
+      s << " \\\n  --set \"" << setting << "\"";
+    s << "\n";
+    tables += (tables.empty() ? "" : ",") + (folder / dir / "closures.csv").string();
   }
   s << "\n# Then the same sweep with --set \"design sweep/closure tables=" << tables << "\"\n";
   return s.str();
@@ -289,6 +295,11 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
               "%d rank(s)\n",
               kVersion, designs_.size(), frequencies_.size(), covered_points_, outside_points_,
               ranks::size());
+  for (const CalibrationFamily& f : families_)
+    for (const std::string& c : f.dropped_columns)
+      std::printf("note: closure %s is not in every table of %s's scene: left out, "
+                  "closures/%s of the case stands in at every angle\n",
+                  c.c_str(), f.tables.front().c_str(), c.c_str());
   run_designs(opt);
   const double model_seconds = wall_now() - start;
 
@@ -325,7 +336,9 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
     if (!r.rpm.empty()) {
       r.best_frequency =
           design_.objective == "steady" ? p.curve.best_steady : p.curve.best_observed;
-      r.best_sigma = *std::max_element(r.sigma.begin(), r.sigma.end());
+      r.best_sigma = -1; // below any sigma_s; a NaN (a failed point) never ranks
+      for (double v : r.sigma)
+        if (std::isfinite(v)) r.best_sigma = std::max(r.best_sigma, v);
     }
     results.push_back(r);
   }
@@ -346,7 +359,7 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
     }
     dcsv << number(r.rpm.front()) << "," << number(r.rpm.back()) << "," << number(r.best_frequency)
          << "," << number(r.best_sigma) << "," << local_maxima(r.sigma) << "\n";
-    if (!best || r.best_sigma > best->best_sigma) best = &r;
+    if (r.best_sigma >= 0 && (!best || r.best_sigma > best->best_sigma)) best = &r;
   }
   out.write("designs.csv", dcsv.str());
   for (std::size_t f = 0; f < families_.size(); ++f)
@@ -360,13 +373,21 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
               return t;
             }() +
             "\n" + families_[f].merged_csv);
-  if (outside_points_ > 0) out.write("calibrate_missing.sh", missing_calibrations_script());
+  if (outside_points_ > 0)
+    out.write("calibrate_missing.sh", missing_calibrations_script(fs::absolute(out.path())));
 
   const std::vector<Finding> findings = paper_findings(results);
+  // An optimum at an end of its design's covered N range may lie beyond it.
+  const bool best_at_edge = best && (best->best_frequency <= best->rpm.front() ||
+                                     best->best_frequency >= best->rpm.back());
   io::Json j = io::Json::object();
   j["status"] = status_name(Status::completed);
   j["ratchet_version"] = kVersion;
   j["closure_tables"] = tables_;
+  std::vector<std::string> dropped;
+  for (const CalibrationFamily& f : families_)
+    dropped.insert(dropped.end(), f.dropped_columns.begin(), f.dropped_columns.end());
+  j["dropped_closures"] = dropped;
   j["objective"] = design_.objective;
   j["observation_cycles"] = design_.observation_cycles;
   j["designs"] = designs_.size();
@@ -379,6 +400,7 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
                         {"sections", d.sections},       {"fill", d.fill},
                         {"size_ratio", d.size_ratio},   {"optimal_frequency", best->best_frequency},
                         {"sigma", best->best_sigma}};
+    j["best_design"]["at_range_edge"] = best_at_edge;
   }
   io::Json jf = io::Json::array();
   for (const Finding& f : findings)
@@ -399,6 +421,10 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
     std::printf("best design: %s at N = %.1f rpm, sigma_s = %.4f (%s)\n",
                 best->design.label().c_str(), best->best_frequency, best->best_sigma,
                 design_.objective.c_str());
+  if (best_at_edge)
+    std::printf("  (at an end of the design's calibrated range %g-%g rpm: the optimum may lie "
+                "beyond it)\n",
+                best->rpm.front(), best->rpm.back());
   std::printf("the paper's findings, by the calibrated model:\n");
   for (const Finding& f : findings)
     std::printf("  %-14s %-14s %s\n", f.name.c_str(), f.verdict.c_str(),

@@ -13,6 +13,7 @@
 #include "coupling/sweep/calibration_coverage.h"
 #include "coupling/sweep/design_space.h"
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,8 @@ private:
     std::vector<double> frequencies; ///< all of the sweep's
     int family() const;              ///< of its covered points (-1: none)
   };
-  std::string missing_calibrations_script() const;
+  /// calibrate_missing.sh for an output folder `folder` (absolute).
+  std::string missing_calibrations_script(const std::filesystem::path& folder) const;
 
   ContinuumCase case_;
   DesignSpaceParameters design_;

@@ -23,6 +23,8 @@ std::vector<CalibratedScene> read_calibrated_scenes(const std::vector<std::strin
   std::vector<CalibratedScene> scenes;
   for (const std::string& table : tables) {
     const fs::path prm = fs::path(table).parent_path() / "parameters.prm";
+    if (!fs::is_regular_file(table))
+      throw ParameterError("closure table " + table + " does not exist or is not a file");
     if (!fs::is_regular_file(prm))
       throw ParameterError("closure table " + table +
                            " has no parameters.prm beside it: the "
@@ -100,6 +102,33 @@ std::string scene_difference(const Experiment& a, const Experiment& b) {
   return "";
 }
 
+std::vector<std::string> scene_settings(const Experiment& e) {
+  auto n = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.12g", v);
+    return std::string(text);
+  };
+  const dem::ChannelParameters& c = e.channel;
+  std::vector<std::string> s{"channel/length unit=d_s",
+                             "channel/layout=" + c.layout,
+                             "channel/taper angle=" + n(c.taper_angle_deg),
+                             "channel/offset=" + n(c.offset),
+                             "channel/sections=" + std::to_string(c.sections),
+                             "channel/section length=" + n(c.section_length),
+                             "channel/lower width=" + n(c.lower_width),
+                             "channel/wall height=" + n(c.wall_height),
+                             "grains/size ratio=" + n(e.grains.size_ratio),
+                             "grains/density ratio=" + n(e.grains.density_ratio),
+                             "grains/small count=" + std::to_string(e.grains.small_count),
+                             "grains/big count=" + std::to_string(e.grains.big_count),
+                             "shaking/amplitude=" + n(e.shaking.amplitude),
+                             "shaking/small grain diameter=" + n(e.shaking.small_diameter_mm),
+                             "shaking/small axial body force=" + n(e.shaking.small_axial_force),
+                             "shaking/big axial body force=" + n(e.shaking.big_axial_force)};
+  if (c.layout == "polyline file") s.push_back("channel/sidewall file=" + c.sidewall_file);
+  return s;
+}
+
 std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes) {
   std::vector<CalibrationFamily> families;
   std::vector<std::vector<std::size_t>> members;
@@ -109,57 +138,89 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
            !scene_difference(scenes[k].experiment, families[f].scene).empty())
       ++f;
     if (f == families.size())
-      families.push_back({scenes[k].experiment, {}, {}, {}, {}}), members.emplace_back();
+      families.push_back({scenes[k].experiment, {}, {}, {}, {}, {}}), members.emplace_back();
     members[f].push_back(k);
   }
   for (std::size_t f = 0; f < families.size(); ++f) {
-    std::vector<std::size_t>& m = members[f];
-    auto angle = [&](std::size_t k) { return scenes[k].experiment.channel.taper_angle_deg; };
-    std::stable_sort(m.begin(), m.end(), [&](auto i, auto j) { return angle(i) < angle(j); });
     CalibrationFamily& family = families[f];
-    std::ostringstream csv;
-    std::vector<std::string> columns;
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const CalibratedScene& s = scenes[m[i]];
-      if (i > 0 && same(angle(m[i]), angle(m[i - 1])))
-        throw ParameterError("closure tables " + scenes[m[i - 1]].table_path + " and " +
-                             s.table_path +
-                             " were calibrated for the same scene and taper "
-                             "angle (" +
-                             format_number(angle(m[i])) + " degrees): give one");
-      ClosureRows rows;
+    // Every row of every table, keyed (angle, N): tables at one angle add frequencies.
+    struct Row {
+      double angle, rpm;
+      std::vector<double> values;
+      std::size_t table;
+    };
+    std::vector<ClosureRows> read;
+    for (std::size_t k : members[f]) {
       try {
-        rows = read_closure_rows(s.table_path);
+        read.push_back(read_closure_rows(scenes[k].table_path));
       } catch (const std::invalid_argument& e) {
-        throw ParameterError(e.what());
+        throw ParameterError(std::string(e.what()) +
+                             " ('ratchet sweep' reads the per-angle tables of 'ratchet "
+                             "calibrate', not a merged one)");
       }
-      if (i == 0) {
-        columns = rows.columns;
-        csv << "frequency,taper_angle";
-        for (const auto& c : columns) csv << "," << c;
-        csv << "\n";
-      } else if (rows.columns != columns) {
-        throw ParameterError("closure tables " + family.tables.front() + " and " + s.table_path +
-                             " have different columns: tables interpolated in the taper angle "
-                             "need the same closures (calibrate both with one Ratchet version)");
-      }
-      char text[64];
-      for (std::size_t r = 0; r < rows.rpm.size(); ++r) {
-        std::snprintf(text, sizeof text, "%.17g,%.17g", rows.rpm[r], angle(m[i]));
-        csv << text;
-        for (double v : rows.values[r]) {
-          std::snprintf(text, sizeof text, ",%.17g", v);
-          csv << text;
-        }
-        csv << "\n";
+    }
+    // The closures every table of the family has; one that some lack is dropped (the model
+    // then uses its closures/ constant), so that all angles use the same closures.
+    std::vector<std::string> columns;
+    for (const std::string& c : read.front().columns) {
+      const bool everywhere = std::all_of(read.begin(), read.end(), [&](const ClosureRows& t) {
+        return std::find(t.columns.begin(), t.columns.end(), c) != t.columns.end();
+      });
+      (everywhere ? columns : family.dropped_columns).push_back(c);
+    }
+    for (const ClosureRows& t : read)
+      for (const std::string& c : t.columns)
+        if (std::find(columns.begin(), columns.end(), c) == columns.end() &&
+            std::find(family.dropped_columns.begin(), family.dropped_columns.end(), c) ==
+                family.dropped_columns.end())
+          family.dropped_columns.push_back(c);
+    std::vector<Row> rows;
+    for (std::size_t i = 0; i < read.size(); ++i) {
+      const CalibratedScene& s = scenes[members[f][i]];
+      const ClosureRows& t = read[i];
+      std::vector<std::size_t> index;
+      for (const std::string& c : columns)
+        index.push_back(static_cast<std::size_t>(std::find(t.columns.begin(), t.columns.end(), c) -
+                                                 t.columns.begin()));
+      const double angle = s.experiment.channel.taper_angle_deg;
+      for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+        std::vector<double> values;
+        for (std::size_t c : index) values.push_back(t.values[r][c]);
+        rows.push_back({angle, t.rpm[r], values, family.tables.size()});
       }
       family.tables.push_back(s.table_path);
-      family.taper_angles.push_back(angle(m[i]));
+      if (std::none_of(family.taper_angles.begin(), family.taper_angles.end(),
+                       [&](double a) { return same(a, angle); }))
+        family.taper_angles.push_back(angle);
+    }
+    std::sort(family.taper_angles.begin(), family.taper_angles.end());
+    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+      return a.angle != b.angle ? a.angle < b.angle : a.rpm < b.rpm;
+    });
+    std::ostringstream csv;
+    csv << "frequency,taper_angle";
+    for (const auto& c : columns) csv << "," << c;
+    csv << "\n";
+    char text[64];
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (r > 0 && same(rows[r].angle, rows[r - 1].angle) && same(rows[r].rpm, rows[r - 1].rpm))
+        throw ParameterError("closure tables " + family.tables[rows[r - 1].table] + " and " +
+                             family.tables[rows[r].table] +
+                             " both hold the same scene at taper angle " +
+                             format_number(rows[r].angle) + " degrees and " +
+                             format_number(rows[r].rpm) + " rpm: give one of them");
+      std::snprintf(text, sizeof text, "%.17g,%.17g", rows[r].rpm, rows[r].angle);
+      csv << text;
+      for (double v : rows[r].values) {
+        std::snprintf(text, sizeof text, ",%.17g", v);
+        csv << text;
+      }
+      csv << "\n";
     }
     family.merged_csv = csv.str();
     std::string name = family.tables.front();
     if (family.tables.size() > 1)
-      name += " and " + std::to_string(family.tables.size() - 1) + " more (by taper angle)";
+      name += " and " + std::to_string(family.tables.size() - 1) + " more of its scene";
     try {
       family.table = continuum::ClosureTable::read_text(family.merged_csv, name);
     } catch (const std::invalid_argument& e) {

@@ -31,20 +31,26 @@ std::vector<CalibratedScene> read_calibrated_scenes(const std::vector<std::strin
 /// rounding of both counts to whole grains (0.5/n each).
 std::string scene_difference(const Experiment& a, const Experiment& b);
 
+/// The parameter settings ("section/name=value", lengths in d_s) that make a calibration's
+/// scene `e`: every parameter scene_difference compares, the taper angle, the sections and the
+/// grain counts.
+std::vector<std::string> scene_settings(const Experiment& e);
+
 /// Tables of one scene at one or more taper angles.
 struct CalibrationFamily {
   Experiment scene;                 ///< of its first table
-  std::vector<std::string> tables;  ///< in increasing taper angle
-  std::vector<double> taper_angles; ///< of each table
+  std::vector<std::string> tables;  ///< as given
+  std::vector<double> taper_angles; ///< the distinct angles, increasing
   continuum::ClosureTable table;    ///< merged, with a taper_angle column
   std::string merged_csv;           ///< that table as CSV (written beside the results)
-  /// [lo, hi] rpm the table spans at `alpha_deg` (both neighbouring angles'); throws
-  /// std::invalid_argument when alpha lies outside the family's angles.
-  std::pair<double, double> frequency_range(double alpha_deg) const;
+  /// Closures some of its tables lack, left out of the merged table (the case's constants
+  /// stand in for them at every angle).
+  std::vector<std::string> dropped_columns;
 };
 
-/// The families of the scenes. Throws ParameterError when two tables of one family share a
-/// taper angle or have different columns.
+/// The families of the scenes; tables of one scene at one angle add their frequencies, and
+/// the merged table keeps the closures all of them have. Throws ParameterError when two
+/// tables of one family hold the same angle and frequency.
 std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes);
 
 /// Whether a design point (its experiment, the frequency) is covered: the index of its family

@@ -4,6 +4,7 @@
 #include "coupling/base/parameter_error.h"
 #include "dem/channel_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -59,8 +60,15 @@ std::vector<Design> design_grid(const DesignSpaceParameters& p, const Experiment
     throw ParameterError("design sweep/taper angles and design sweep/offsets need a regular or "
                          "staggered channel; channel/layout = polyline file (allowed: empty "
                          "lists)");
+  if (c.layout == "polyline file" && !p.sections.empty())
+    throw ParameterError("design sweep/sections needs a regular or staggered channel: a "
+                         "polyline file fixes the sections (allowed: an empty list)");
+  // The base's value for an empty list; a value listed twice counts once.
   auto or_base = [](const std::vector<double>& v, double b) {
-    return v.empty() ? std::vector<double>{b} : v;
+    std::vector<double> out;
+    for (double x : v.empty() ? std::vector<double>{b} : v)
+      if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+    return out;
   };
   for (double n : p.sections)
     if (n != std::round(n))

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/sweep/paper_findings.h"
 
+#include "coupling/prediction/prediction.h"
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -51,29 +54,74 @@ groups_along(const std::vector<DesignResult>& results,
   return out;
 }
 
-/// Whether `ok(previous, next)` holds along every group (`against_first`: each against the
-/// group's smallest axis value); evidence "axis value: quantity".
+/// `r` on the frequencies `common` only (a subset of its own), its optimum found again.
+DesignResult on(const DesignResult& r, const std::vector<double>& common) {
+  DesignResult c{r.design, {}, {}, 0, -1};
+  for (std::size_t k = 0; k < r.rpm.size(); ++k)
+    if (std::find(common.begin(), common.end(), r.rpm[k]) != common.end()) {
+      c.rpm.push_back(r.rpm[k]);
+      c.sigma.push_back(std::isfinite(r.sigma[k]) ? r.sigma[k] : -1.0);
+      c.best_sigma = std::max(c.best_sigma, c.sigma.back());
+    }
+  c.best_frequency = best_frequency(c.rpm, c.sigma);
+  return c;
+}
+
+/// Whether `ok(reference, next)` holds along every group, each group compared on the
+/// frequencies all its designs cover; the reference is the previous design, or with
+/// `against_zero` the design whose axis value is 0 (groups without one are left out). With
+/// `optimum_inside`, a group whose optimum lies at an end of its common range is left out:
+/// the optimum may lie beyond. Evidence "axis value: quantity".
 Finding along(const std::vector<DesignResult>& results, const std::string& name,
               const std::string& statement, const std::string& axis_name,
               const std::function<double&(Design&)>& axis, const std::string& quantity_name,
               const std::function<double(const DesignResult&)>& quantity,
               const std::function<bool(double, double)>& ok, const std::string& unavailable,
-              bool against_first = false) {
+              bool against_zero = false, bool optimum_inside = false) {
   Finding f{name, statement, "not checkable", unavailable};
-  const auto groups = groups_along(results, axis);
-  if (groups.empty()) return f;
-  bool holds = true;
-  f.evidence.clear();
-  for (const auto& g : groups) {
-    if (!f.evidence.empty()) f.evidence += "; ";
-    for (std::size_t k = 0; k < g.size(); ++k) {
-      Design d = g[k]->design;
-      f.evidence += (k ? ", " : "") + axis_name + " " + number(axis(d)) + ": " + quantity_name +
-                    " " + number(quantity(*g[k]));
-      const DesignResult& reference = *g[against_first ? 0 : k - (k > 0)];
-      if (k > 0 && !ok(quantity(reference), quantity(*g[k]))) holds = false;
+  bool holds = true, any = false;
+  std::string evidence, left_out;
+  for (const auto& g : groups_along(results, axis)) {
+    Design first = g.front()->design;
+    if (against_zero && axis(first) != 0) continue;
+    std::vector<double> common = g.front()->rpm;
+    for (const DesignResult* r : g) {
+      std::vector<double> both;
+      for (double n : common)
+        if (std::find(r->rpm.begin(), r->rpm.end(), n) != r->rpm.end()) both.push_back(n);
+      common = both;
     }
+    std::vector<DesignResult> c;
+    for (const DesignResult* r : g) c.push_back(on(*r, common));
+    const bool inside = std::all_of(c.begin(), c.end(), [](const DesignResult& r) {
+      return r.rpm.size() >= 3 && r.best_frequency > r.rpm.front() &&
+             r.best_frequency < r.rpm.back();
+    });
+    std::string line;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      Design d = c[k].design;
+      line += (k ? ", " : "") + axis_name + " " + number(axis(d)) + ": " + quantity_name + " " +
+              number(quantity(c[k]));
+    }
+    if (common.empty() || (optimum_inside && !inside)) {
+      left_out +=
+          "; left out (" +
+          std::string(common.empty() ? "no common frequency" : "an optimum at a range end") +
+          "): " + line;
+      continue;
+    }
+    any = true;
+    for (std::size_t k = 1; k < c.size(); ++k)
+      if (!ok(quantity(c[against_zero ? 0 : k - 1]), quantity(c[k]))) holds = false;
+    char range[64];
+    std::snprintf(range, sizeof range, " (%g-%g rpm)", common.front(), common.back());
+    evidence += (evidence.empty() ? "" : "; ") + line + range;
   }
+  if (!any) {
+    f.evidence = unavailable + left_out;
+    return f;
+  }
+  f.evidence = evidence + left_out;
   f.verdict = holds ? "holds" : "does not hold";
   return f;
 }
@@ -111,7 +159,8 @@ std::vector<Finding> paper_findings(const std::vector<DesignResult>& results) {
       [](Design& d) -> double& { return d.size_ratio; }, "N_opt",
       [](const DesignResult& r) { return r.best_frequency; },
       [](double previous, double next) { return next < previous; },
-      "no two covered designs differ only in the size ratio (calibrate another size ratio)"));
+      "no two covered designs differ only in the size ratio (calibrate another size ratio)", false,
+      true));
   out.push_back(along(
       results, "taper",
       "segregation is poorer when the sidewalls are more inclined to each "

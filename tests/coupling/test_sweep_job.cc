@@ -143,16 +143,37 @@ TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
   more.grains.big_count += 2; // 1.5 % more big grains: beyond 0.5/132 + 0.5/182
   EXPECT_NE(scene_difference(more, base), "");
 
+  // A second table of one scene and angle adds its frequencies (here 125 rpm to 90-120).
+  {
+    const fs::path more = calibration_at(dir / "a60more", 60, 1);
+    std::ifstream in(more);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    in.close();
+    std::ofstream(more) << header << "\n125" << row.substr(row.find(',')) << "\n";
+    const auto wider = calibration_families(read_calibrated_scenes({t60.string(), more.string()}));
+    ASSERT_EQ(wider.size(), 1u);
+    EXPECT_EQ(coverage(wider, base, 125).family, 0);
+    EXPECT_EQ(coverage(wider, base, 122).family, 0);
+    EXPECT_EQ(coverage(families, base, 125).family, -1);
+  }
   // Two tables of one scene and angle; a table without its parameters.prm; other columns.
   EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), t60.string()})),
                ParameterError);
   fs::create_directories(dir / "bare");
   fs::copy_file(t60, dir / "bare" / "closures.csv");
   EXPECT_THROW(read_calibrated_scenes({(dir / "bare" / "closures.csv").string()}), ParameterError);
+  // A table with fewer closures: the family keeps only those all its tables have.
   const fs::path narrow = calibration_at(dir / "narrow", 75, 1);
-  std::ofstream(narrow) << "frequency,wall_force_big\n100,0.01\n110,0.02\n";
-  EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), narrow.string()})),
-               ParameterError);
+  std::ofstream(narrow) << "frequency,wall_force_big\n90,0.01\n120,0.02\n";
+  const auto common = calibration_families(read_calibrated_scenes({t60.string(), narrow.string()}));
+  ASSERT_EQ(common.size(), 1u);
+  EXPECT_EQ(common[0].dropped_columns.size(), 6u); // all but wall_force_big
+  continuum::ClosureValues constants;
+  constants.mobility_big = 123;
+  EXPECT_EQ(common[0].table.at(100, 60, constants).mobility_big, 123);
+  EXPECT_NEAR(common[0].table.at(90, 75, constants).wall_force_big, 0.01, 1e-15);
 }
 
 DesignResult curve(Design d, std::vector<double> sigma, double best_rpm) {
@@ -189,15 +210,24 @@ TEST(PaperFindings, EachIsJudgedOnTheDesignsThatDifferOnlyInItsAxis) {
   EXPECT_EQ(finding(f, "taper").verdict, "holds");
   f = paper_findings({curve(d45, {0.1, 0.7, 0.2}, 95), curve(d60, {0.2, 0.5, 0.3}, 95)});
   EXPECT_EQ(finding(f, "taper").verdict, "does not hold");
-  // N_opt falling with the size ratio; an offset that improves on the regular channel.
-  f = paper_findings({curve(d60, {0.1, 0.5, 0.3}, 100), curve(sr, {0.5, 0.3, 0.1}, 92),
-                      curve(off, {0.2, 0.6, 0.3}, 95)});
-  EXPECT_EQ(finding(f, "size_ratio").verdict, "holds");
+  // N_opt (the parabola's vertex: right of 95 rpm for the first curve, left for the second)
+  // falling with the size ratio; an offset that improves on the regular channel.
+  const std::vector<double> right{0.1, 0.5, 0.3}, left{0.2, 0.5, 0.1};
+  f = paper_findings({curve(d60, right, 0), curve(sr, left, 0), curve(off, {0.2, 0.6, 0.3}, 0)});
+  EXPECT_EQ(finding(f, "size_ratio").verdict, "holds") << finding(f, "size_ratio").evidence;
   EXPECT_EQ(finding(f, "offset").verdict, "holds");
-  f = paper_findings({curve(d60, {0.1, 0.5, 0.3}, 92), curve(sr, {0.5, 0.3, 0.1}, 100),
-                      curve(off, {0.2, 0.4, 0.3}, 95)});
+  f = paper_findings({curve(d60, left, 0), curve(sr, right, 0), curve(off, {0.2, 0.4, 0.3}, 0)});
   EXPECT_EQ(finding(f, "size_ratio").verdict, "does not hold");
   EXPECT_EQ(finding(f, "offset").verdict, "does not hold");
+  // An optimum at the end of the range may lie beyond it: not checkable.
+  f = paper_findings({curve(d60, right, 0), curve(sr, {0.5, 0.3, 0.1}, 0)});
+  EXPECT_EQ(finding(f, "size_ratio").verdict, "not checkable");
+  // Designs are compared on the frequencies both cover: a wider range does not win by its
+  // extra end (best sigma_s 0.5 against 0.4 on 90-100 rpm, although 0.9 at 105).
+  f = paper_findings({curve(d45, {0.1, 0.5, 0.3}, 0), curve(d60, {0.2, 0.4, 0.3, 0.9}, 0)});
+  EXPECT_EQ(finding(f, "taper").verdict, "does not hold");
+  f = paper_findings({curve(d45, {0.1, 0.3, 0.2, 0.9}, 0), curve(d60, {0.2, 0.4, 0.3}, 0)});
+  EXPECT_EQ(finding(f, "taper").verdict, "holds");
 }
 
 std::vector<std::string> lines(const fs::path& p) {
