@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/jobs/calibrate_report.h"
 
+#include "coupling/base/csv_cells.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
 #include "coupling/version.h"
@@ -17,11 +18,8 @@ namespace ratchet {
 
 namespace {
 
-std::string csv_number(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  return text;
+std::string number(double v) {
+  return csv_number(v, 10);
 }
 
 /// The columns of calibration.csv / calibration.h5 after `frequency`.
@@ -116,59 +114,57 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
         {"diffusion_big", &f.diffusion_big},     {"diffusion_small", &f.diffusion_small},
         {"pressure_factor", &f.pressure_factor}, {"mobility_coupling", &f.mobility_coupling}};
     if (with_k) closures.push_back({"earth_pressure", &f.earth_pressure});
-    s << csv_number(f.rpm);
+    s << number(f.rpm);
     for (const auto& [name, e] : closures) {
       if (!std::isfinite(e->value))
-        throw std::runtime_error("calibration at " + csv_number(f.rpm) + " rpm: " + name +
+        throw std::runtime_error("calibration at " + number(f.rpm) + " rpm: " + name +
                                  " is undefined (see runs.csv)");
       double v = e->value;
       const std::string n = name;
       if (n == "mobility_coupling" && std::abs(v) > 1) {
         if (std::abs(v) - 2 * e->error > 1)
-          warnings.push_back("mobility_coupling = " + csv_number(v) + " +- " +
-                             csv_number(e->error) + " at " + csv_number(f.rpm) +
+          warnings.push_back("mobility_coupling = " + number(v) + " +- " + number(e->error) +
+                             " at " + number(f.rpm) +
                              " rpm lies beyond the gradient-flow limit |chi| <= 1; written as " +
                              "the limit");
         v = std::clamp(v, -1.0, 1.0);
       }
       if (n.rfind("wall_force", 0) != 0 && n != "mobility_coupling" && v < 0) {
         if (v + 2 * e->error < 0)
-          warnings.push_back(n + " = " + csv_number(v) + " +- " + csv_number(e->error) + " at " +
-                             csv_number(f.rpm) + " rpm is negative beyond its noise; written as 0");
+          warnings.push_back(n + " = " + number(v) + " +- " + number(e->error) + " at " +
+                             number(f.rpm) + " rpm is negative beyond its noise; written as 0");
         v = 0;
       }
       if (n == "pressure_factor" && v > 1 / density_ratio) {
         if (v - 2 * e->error > 1 / density_ratio)
-          warnings.push_back(
-              "pressure_factor = " + csv_number(v) + " +- " + csv_number(e->error) + " at " +
-              csv_number(f.rpm) +
-              " rpm exceeds the model's limit rho_s/rho_b = " + csv_number(1 / density_ratio) +
-              " (the interface is not sharp); written as the limit");
+          warnings.push_back("pressure_factor = " + number(v) + " +- " + number(e->error) + " at " +
+                             number(f.rpm) + " rpm exceeds the model's limit rho_s/rho_b = " +
+                             number(1 / density_ratio) +
+                             " (the interface is not sharp); written as the limit");
         v = 1 / density_ratio;
       }
-      s << "," << csv_number(v);
+      s << "," << number(v);
     }
     if (with_overburden) {
       // Undetermined where the small layer hardly moves in one of the cells (m_s within two
       // errors of 0); there the model keeps m_s independent of the overburden.
       double rate = f.small_overburden_rate.value;
       if (!std::isfinite(rate)) {
-        warnings.push_back("small_overburden_rate at " + csv_number(f.rpm) +
-                           " rpm is undetermined (m_s = " + csv_number(f.mobility_small.value) +
-                           " +- " + csv_number(f.mobility_small.error) + " at the scene's fill, " +
-                           csv_number(f.overburden_mobility_small.value) + " +- " +
-                           csv_number(f.overburden_mobility_small.error) +
+        warnings.push_back("small_overburden_rate at " + number(f.rpm) +
+                           " rpm is undetermined (m_s = " + number(f.mobility_small.value) +
+                           " +- " + number(f.mobility_small.error) + " at the scene's fill, " +
+                           number(f.overburden_mobility_small.value) + " +- " +
+                           number(f.overburden_mobility_small.error) +
                            " under the overburden: not both above twice their errors); written "
                            "as 0");
         rate = 0;
       }
       if (std::abs(rate) > 100) { // the table's range (continuum/closures.cc)
-        warnings.push_back("small_overburden_rate = " + csv_number(rate) + " at " +
-                           csv_number(f.rpm) + " rpm lies outside [-100, 100] /d_s; written as " +
-                           "the limit");
+        warnings.push_back("small_overburden_rate = " + number(rate) + " at " + number(f.rpm) +
+                           " rpm lies outside [-100, 100] /d_s; written as " + "the limit");
         rate = std::clamp(rate, -100.0, 100.0);
       }
-      s << "," << csv_number(rate) << "," << csv_number(f.big_thickness);
+      s << "," << number(rate) << "," << number(f.big_thickness);
     }
     s << "\n";
   }
@@ -182,8 +178,8 @@ std::string calibration_csv(const CalibrationReport& r) {
   for (const auto& c : columns) s << "," << c.name;
   s << "\n";
   for (const auto& f : r.closures) {
-    s << csv_number(f.rpm);
-    for (const auto& c : columns) s << "," << csv_number(c.value(f));
+    s << number(f.rpm);
+    for (const auto& c : columns) s << "," << number(c.value(f));
     s << "\n";
   }
   return s.str();
@@ -197,13 +193,13 @@ std::string runs_csv(const CalibrationReport& r) {
        "pressure_error,from_cycle,to_cycle,source,key,seconds,cost,warnings\n";
   for (const auto& run : r.runs) {
     const auto& m = run.measured;
-    s << csv_number(run.point.rpm) << "," << csv_number(run.point.force_big) << ","
-      << csv_number(run.point.force_small) << "," << csv_number(run.point.big_fill);
+    s << number(run.point.rpm) << "," << number(run.point.force_big) << ","
+      << number(run.point.force_small) << "," << number(run.point.big_fill);
     for (const Estimate* e : {&m.drift_big, &m.drift_small, &m.diffusion_big, &m.diffusion_small,
                               &m.push_big, &m.push_small, &m.pressure})
-      s << "," << csv_number(e->value) << "," << csv_number(e->error);
-    s << "," << csv_number(m.from_cycle) << "," << csv_number(m.to_cycle) << "," << run.source
-      << "," << run.key << "," << csv_number(run.seconds) << "," << csv_number(run.cost) << ","
+      s << "," << number(e->value) << "," << number(e->error);
+    s << "," << number(m.from_cycle) << "," << number(m.to_cycle) << "," << run.source << ","
+      << run.key << "," << number(run.seconds) << "," << number(run.cost) << ","
       << run.warnings.size() << "\n";
   }
   return s.str();
@@ -211,7 +207,7 @@ std::string runs_csv(const CalibrationReport& r) {
 
 std::string list_text(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ", ") + csv_number(x);
+  for (double x : v) s += (s.empty() ? "" : ", ") + number(x);
   return s;
 }
 
@@ -256,10 +252,10 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
                       {"case_file", r.case_file.empty() ? "(default case)" : r.case_file},
                       {"parameters", scene},
                       {"body_forces", list_text(c.body_forces)},
-                      {"overburden_fill", csv_number(c.overburden_fill)},
+                      {"overburden_fill", number(c.overburden_fill)},
                       {"run_keys", keys},
                       {"cache_directory", c.cache_directory},
-                      {"wall_seconds", csv_number(r.wall_seconds)}},
+                      {"wall_seconds", number(r.wall_seconds)}},
                      table);
 
   io::Json j;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/jobs/sweep_job.h"
 
+#include "coupling/base/csv_cells.h"
 #include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
@@ -43,18 +44,7 @@ int SweepJob::DesignPoints::family() const {
 namespace {
 
 std::string number(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.8g", v);
-  return text;
-}
-
-/// A CSV cell: quoted when it holds a comma or a quote.
-std::string cell(const std::string& text) {
-  if (text.find_first_of(",\"") == std::string::npos) return text;
-  std::string q = "\"";
-  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
+  return csv_number(v);
 }
 
 } // namespace
@@ -321,7 +311,7 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
       if (p.coverage[k].family < 0) {
         csv << "0,nan,nan";
         for (std::size_t i = 0; i < case_.output.shift_percentages.size(); ++i) csv << ",nan";
-        csv << ",nan,nan,nan,nan,0," << cell(p.coverage[k].reason) << "\n";
+        csv << ",nan,nan,nan,nan,0," << csv_text(p.coverage[k].reason) << "\n";
         continue;
       }
       const PredictedPoint& q = p.curve.points[j++];

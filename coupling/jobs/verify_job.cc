@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "coupling/jobs/verify_job.h"
 
+#include "coupling/base/csv_cells.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
 #include "coupling/calibration/ranks.h"
@@ -72,10 +73,7 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
 
 namespace {
 std::string number(double v) {
-  if (!std::isfinite(v)) return "nan";
-  char text[40];
-  std::snprintf(text, sizeof text, "%.8g", v);
-  return text;
+  return csv_number(v);
 }
 } // namespace
 
