@@ -287,9 +287,9 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
               ranks::size());
   for (const CalibrationFamily& f : families_)
     for (const std::string& c : f.dropped_columns)
-      std::printf("note: closure %s is not in every table of %s's scene: left out, "
-                  "closures/%s of the case stands in at every angle\n",
-                  c.c_str(), f.tables.front().c_str(), c.c_str());
+      std::printf("note: closure %s is not in every table of %s's scene: left out, the "
+                  "case's constant (closures/) stands in at every angle\n",
+                  c.c_str(), f.tables.front().c_str());
   run_designs(opt);
   const double model_seconds = wall_now() - start;
 
