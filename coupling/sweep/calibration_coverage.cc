@@ -62,8 +62,12 @@ std::string differs(const std::string& name, double here, double there) {
 
 std::string scene_difference(const Experiment& a, const Experiment& b) {
   const dem::ChannelParameters &ca = a.channel, &cb = b.channel;
-  if (ca.layout != cb.layout)
-    return "channel/layout is " + ca.layout + " here, " + cb.layout + " in the calibration";
+  // A staggered channel without offset is the regular one.
+  auto layout = [](const dem::ChannelParameters& c) {
+    return c.layout == "staggered" && c.offset == 0 ? std::string("regular") : c.layout;
+  };
+  if (layout(ca) != layout(cb))
+    return "channel/layout is " + layout(ca) + " here, " + layout(cb) + " in the calibration";
   const std::pair<const char*, std::pair<double, double>> numbers[] = {
       {"channel/offset",
        {ca.layout == "staggered" ? ca.offset : 0, cb.layout == "staggered" ? cb.offset : 0}},

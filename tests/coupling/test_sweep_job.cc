@@ -139,6 +139,9 @@ TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
   // The fill is the same within the rounding of the counts to whole grains, not beyond.
   const Experiment a75 = design_experiment(base, {75, 0, 1, 1.4, 2});
   EXPECT_EQ(scene_difference(a75, base), "");
+  Experiment staggered0 = base;
+  staggered0.channel.layout = "staggered"; // with offset 0: the regular channel
+  EXPECT_EQ(scene_difference(staggered0, base), "");
   Experiment more = a75;
   more.grains.big_count += 2; // 1.5 % more big grains: beyond 0.5/132 + 0.5/182
   EXPECT_NE(scene_difference(more, base), "");
