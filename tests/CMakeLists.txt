@@ -37,11 +37,11 @@ file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cases/*.prm
 foreach(case_file ${case_files})
   file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR}/cases ${case_file})
   # Cases under cases/continuum/ are continuum cases, a calibration's parameters.prm (under a
-  # calibration/ folder) a calibrate case; all others are DEM cases.
+  # calibration/ or calibration-*/ folder) a calibrate case; all others are DEM cases.
   set(model dem)
   if(name MATCHES "^continuum/")
     set(model continuum)
-  elseif(name MATCHES "calibration/")
+  elseif(name MATCHES "calibration(-[^/]*)?/")
     set(model calibrate)
   endif()
   add_test(NAME case_valid/${name} COMMAND ratchet ${model} ${case_file} --validate)
