@@ -28,11 +28,19 @@ void SweepJob::declare(ParameterRegistry& r) {
   design_.declare(r);
 }
 
-std::vector<double> SweepJob::DesignPoints::covered_frequencies() const {
+std::vector<double> SweepJob::covered_frequencies(const DesignPoints& p) const {
   std::vector<double> n;
-  for (std::size_t k = 0; k < frequencies.size(); ++k)
-    if (coverage[k].family >= 0) n.push_back(frequencies[k]);
+  for (std::size_t k = 0; k < frequencies_.size(); ++k)
+    if (p.coverage[k].family >= 0) n.push_back(frequencies_[k]);
   return n;
+}
+
+double SweepJob::objective_sigma(const PredictedPoint& q) const {
+  return design_.objective == "steady" ? q.sigma_steady : q.sigma_observed;
+}
+
+double SweepJob::objective_best(const PredictedCurve& c) const {
+  return design_.objective == "steady" ? c.best_steady : c.best_observed;
 }
 
 int SweepJob::DesignPoints::family() const {
@@ -87,7 +95,7 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
   covered_points_ = outside_points_ = 0;
   std::vector<std::string> outside;
   for (const Design& d : design_grid(design_, case_.experiment)) {
-    DesignPoints p{d, design_experiment(case_.experiment, d), {}, {}, frequencies_};
+    DesignPoints p{d, design_experiment(case_.experiment, d), {}, {}};
     try {
       channel_profile(p.experiment.channel, case_.model.geometry);
     } catch (const ParameterError& e) {
@@ -216,7 +224,7 @@ void SweepJob::run_designs_on_ranks(const JobOptions& opt) {
   const int rank = ranks::rank(), size = ranks::size();
   int done = 0, mine = 0;
   for (DesignPoints& p : designs_) {
-    const std::vector<double> n = p.covered_frequencies();
+    const std::vector<double> n = covered_frequencies(p);
     if (n.empty() || mine++ % size != rank) continue;
     ContinuumCase c = case_;
     c.experiment = p.experiment;
@@ -228,13 +236,11 @@ void SweepJob::run_designs_on_ranks(const JobOptions& opt) {
       const double elapsed = wall_now() - start;
       const double share = static_cast<double>(covered_points_) / size;
       double top = -1;
-      for (const PredictedPoint& q : p.curve.points)
-        top = std::max(top, design_.objective == "steady" ? q.sigma_steady : q.sigma_observed);
+      for (const PredictedPoint& q : p.curve.points) top = std::max(top, objective_sigma(q));
       std::printf("  %s: N_opt = %.1f rpm, best sigma_s = %.4f (%s)  [%d/%d points, elapsed "
                   "%s, ETA %s]\n",
-                  p.design.label().c_str(),
-                  design_.objective == "steady" ? p.curve.best_steady : p.curve.best_observed, top,
-                  design_.objective.c_str(), done, covered_points_, clock_text(elapsed).c_str(),
+                  p.design.label().c_str(), objective_best(p.curve), top, design_.objective.c_str(),
+                  done, covered_points_, clock_text(elapsed).c_str(),
                   clock_text(elapsed / done * std::max(0.0, share - done)).c_str());
     }
   }
@@ -244,7 +250,7 @@ void SweepJob::run_designs_on_ranks(const JobOptions& opt) {
   std::vector<double> packed;
   mine = 0;
   for (DesignPoints& p : designs_) {
-    const std::size_t points = p.covered_frequencies().size();
+    const std::size_t points = covered_frequencies(p).size();
     if (points == 0) continue;
     const bool own = mine++ % size == rank;
     packed.push_back(own ? p.curve.best_steady : 0);
@@ -264,7 +270,7 @@ void SweepJob::run_designs_on_ranks(const JobOptions& opt) {
   ranks::sum(packed);
   std::size_t at = 0;
   for (DesignPoints& p : designs_) {
-    const std::size_t points = p.covered_frequencies().size();
+    const std::size_t points = covered_frequencies(p).size();
     if (points == 0) continue;
     p.curve.best_steady = packed[at++], p.curve.best_observed = packed[at++];
     p.curve.points.resize(points);
@@ -321,11 +327,10 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
           << number(q.pressure_gradient_observed) << "," << number(q.kappa_observed) << ","
           << (q.steady ? 1 : 0) << ",\n";
       r.rpm.push_back(q.rpm);
-      r.sigma.push_back(design_.objective == "steady" ? q.sigma_steady : q.sigma_observed);
+      r.sigma.push_back(objective_sigma(q));
     }
     if (!r.rpm.empty()) {
-      r.best_frequency =
-          design_.objective == "steady" ? p.curve.best_steady : p.curve.best_observed;
+      r.best_frequency = objective_best(p.curve);
       r.best_sigma = -1; // below any sigma_s; a NaN (a failed point) never ranks
       for (double v : r.sigma)
         if (std::isfinite(v)) r.best_sigma = std::max(r.best_sigma, v);

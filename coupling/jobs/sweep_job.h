@@ -39,10 +39,13 @@ private:
     Experiment experiment;
     std::vector<Coverage> coverage; ///< one per frequencies_ entry
     PredictedCurve curve;           ///< over the covered frequencies (after run)
-    std::vector<double> covered_frequencies() const;
-    std::vector<double> frequencies; ///< all of the sweep's
-    int family() const;              ///< of its covered points (-1: none)
+    int family() const;             ///< of its covered points (-1: none)
   };
+  /// The frequencies of `p` that a calibration covers.
+  std::vector<double> covered_frequencies(const DesignPoints& p) const;
+  /// sigma_s and N_opt by design sweep/objective (observed or steady).
+  double objective_sigma(const PredictedPoint& q) const;
+  double objective_best(const PredictedCurve& c) const;
   /// calibrate_missing.sh for an output folder `folder` (absolute).
   std::string missing_calibrations_script(const std::filesystem::path& folder) const;
 
