@@ -17,7 +17,7 @@ namespace ratchet::continuum {
 
 namespace {
 /// The closures a table can hold, in the order of column_names() and kClosureRanges.
-constexpr std::size_t kClosureColumns = 11;
+constexpr std::size_t kClosureColumns = 15;
 double& closure_field(ClosureValues& v, int column) {
   double* fields[kClosureColumns] = {&v.wall_force_big,
                                      &v.wall_force_small,
@@ -29,7 +29,11 @@ double& closure_field(ClosureValues& v, int column) {
                                      &v.earth_pressure,
                                      &v.mobility_coupling,
                                      &v.small_overburden_rate,
-                                     &v.overburden_reference_thickness};
+                                     &v.overburden_reference_thickness,
+                                     &v.wall_force_big_slope_thin,
+                                     &v.wall_force_big_slope_thick,
+                                     &v.wall_force_small_slope_thin,
+                                     &v.wall_force_small_slope_thick};
   return *fields[column];
 }
 
@@ -38,9 +42,10 @@ struct ClosureRange {
   double min, max;
 };
 /// In the order of column_names(); the parameters in declare() use the same ranges.
-constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6}, {0, 1e6},
-                                           {0, 1e6},    {0, 1e6},    {0, 10},  {1e-6, 100},
-                                           {-1, 1},     {-100, 100}, {0, 1e3}};
+constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6},   {0, 1e6},
+                                           {0, 1e6},    {0, 1e6},    {0, 10},    {1e-6, 100},
+                                           {-1, 1},     {-100, 100}, {0, 1e3},   {-100, 100},
+                                           {-100, 100}, {-100, 100}, {-100, 100}};
 static_assert(sizeof(kClosureRanges) / sizeof(kClosureRanges[0]) == kClosureColumns,
               "one range per closure column");
 constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
@@ -78,7 +83,11 @@ const std::vector<std::string>& ClosureTable::column_names() {
                                               "earth_pressure",
                                               "mobility_coupling",
                                               "small_overburden_rate",
-                                              "overburden_reference_thickness"};
+                                              "overburden_reference_thickness",
+                                              "wall_force_big_slope_thin",
+                                              "wall_force_big_slope_thick",
+                                              "wall_force_small_slope_thin",
+                                              "wall_force_small_slope_thick"};
   if (names.size() != kClosureColumns) throw std::logic_error("closure column names");
   return names;
 }
@@ -92,6 +101,28 @@ double ClosureValues::small_overburden_factor(double h_big) const {
   // Clamped so that phi and 1/sqrt(phi) stay finite however thick the layer.
   return std::exp(std::clamp(small_overburden_exponent(h_big), -kOverburdenExponentLimit,
                              kOverburdenExponentLimit));
+}
+
+namespace {
+double thickness_push(double f, double slope_thin, double slope_thick, double h_big, double h_ref) {
+  const double dh = std::max(h_big, 0.0) - h_ref;
+  return f + (dh < 0 ? slope_thin : slope_thick) * dh;
+}
+} // namespace
+
+double ClosureValues::big_push(double h_big) const {
+  return thickness_push(wall_force_big, wall_force_big_slope_thin, wall_force_big_slope_thick,
+                        h_big, overburden_reference_thickness);
+}
+
+double ClosureValues::small_push(double h_big) const {
+  return thickness_push(wall_force_small, wall_force_small_slope_thin, wall_force_small_slope_thick,
+                        h_big, overburden_reference_thickness);
+}
+
+bool ClosureValues::pushes_depend_on_thickness() const {
+  return wall_force_big_slope_thin != 0 || wall_force_big_slope_thick != 0 ||
+         wall_force_small_slope_thin != 0 || wall_force_small_slope_thick != 0;
 }
 
 double* closure_value(ClosureValues& v, const std::string& column) {
@@ -287,6 +318,19 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         kClosureRanges[10].min, kClosureRanges[10].max,
         "h_ref: the top layer's thickness at which mobility small and diffusion small hold "
         "(the calibration cell's h_b).");
+  const char* push_slope_help =
+      "The push of a layer depends on the top layer's thickness: f_l + slope (h_b - h_ref), "
+      "with the slope below h_ref where h_b < h_ref and the one above where h_b > h_ref (wall "
+      "force big/small hold at h_ref). A push that depends on h_b has no potential: with a "
+      "slope != 0 the model is no longer a gradient flow. 0: independent of h_b.";
+  r.add("wall force big slope thin", v.wall_force_big_slope_thin, "g/d_s", kClosureRanges[11].min,
+        kClosureRanges[11].max, std::string("d f_b/d h_b below h_ref. ") + push_slope_help);
+  r.add("wall force big slope thick", v.wall_force_big_slope_thick, "g/d_s", kClosureRanges[12].min,
+        kClosureRanges[12].max, "d f_b/d h_b above h_ref.");
+  r.add("wall force small slope thin", v.wall_force_small_slope_thin, "g/d_s",
+        kClosureRanges[13].min, kClosureRanges[13].max, "d f_s/d h_b below h_ref.");
+  r.add("wall force small slope thick", v.wall_force_small_slope_thick, "g/d_s",
+        kClosureRanges[14].min, kClosureRanges[14].max, "d f_s/d h_b above h_ref.");
   r.add("threshold big", threshold_big_rpm, "rpm", 0, 1000,
         "Fluidisation threshold of the top layer: below it the layer does not move.");
   r.add("threshold small", threshold_small_rpm, "rpm", 0, 1000,

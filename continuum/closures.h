@@ -26,6 +26,12 @@ struct ClosureValues {
   /// exp(-beta (h_b - h_ref)) [1/d_s]; 0: independent of it.
   double small_overburden_rate = 0;
   double overburden_reference_thickness = 0; ///< h_ref: the h_b at which m_s, D_s hold [d_s]
+  /// d f_l / d h_b below and above h_ref [g/d_s]: layer l's push under (or in) a big layer
+  /// h_b thick is f_l + slope (h_b - h_ref), the slope below h_ref for h_b < h_ref, the one
+  /// above for h_b > h_ref; 0: independent of h_b. A push that depends on the thickness has no
+  /// potential: with a slope != 0 the flow is no longer a gradient flow (docs/continuum.md).
+  double wall_force_big_slope_thin = 0, wall_force_big_slope_thick = 0;
+  double wall_force_small_slope_thin = 0, wall_force_small_slope_thick = 0;
   double density_ratio = 1; ///< rho_b / rho_s of the layers [-]: the mixture's, set by the case
   /// r = kappa_P rho_b / rho_s: the weight of the top layer felt by the bottom one.
   double pressure_ratio() const { return pressure_factor * density_ratio; }
@@ -34,6 +40,10 @@ struct ClosureValues {
   double small_overburden_factor(double h_big) const;
   /// -beta (max(h_b, 0) - h_ref): ln of that factor before its clamp.
   double small_overburden_exponent(double h_big) const;
+  /// The pushes f_b(h_b), f_s(h_b) where the big layer is h_b thick (h_b < 0 taken as 0).
+  double big_push(double h_big) const;
+  double small_push(double h_big) const;
+  bool pushes_depend_on_thickness() const;
   /// |ln factor| at most this, so that the factor and 1/sqrt of it stay finite.
   static constexpr double kOverburdenExponentLimit = 600;
 

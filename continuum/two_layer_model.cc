@@ -232,10 +232,30 @@ void TwoLayerModel::potentials(const Vector& h) const {
     for (unsigned int i = 0; i < nodes(); ++i) mu_[l][i] = potential(h, l, i);
 }
 
-double TwoLayerModel::driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l,
-                                         const Edge& e, double coupling) const {
-  const Layer o = other(l);
-  return mu[l][e.i] - mu[l][e.j] + coupling * (mu[o][e.i] - mu[o][e.j]);
+TwoLayerModel::PushCorrection TwoLayerModel::push_correction(const Vector& h, const Edge& e) const {
+  if (!c_.pushes_depend_on_thickness()) return {};
+  const double Hb = 0.5 * (h[index(big_layer, e.i)] + h[index(big_layer, e.j)]);
+  const double dG = push_coordinate_[e.i] - push_coordinate_[e.j];
+  const bool thin = std::max(Hb, 0.0) < c_.overburden_reference_thickness;
+  PushCorrection pc;
+  pc.value[big_layer] = -(c_.big_push(Hb) - c_.wall_force_big) * dG;
+  pc.value[small_layer] = -(c_.small_push(Hb) - c_.wall_force_small) * dG;
+  if (Hb > 0) { // d/dh_b at either node: half the slope on H_b's side of h_ref
+    pc.dhb[big_layer] =
+        -0.5 * (thin ? c_.wall_force_big_slope_thin : c_.wall_force_big_slope_thick) * dG;
+    pc.dhb[small_layer] =
+        -0.5 * (thin ? c_.wall_force_small_slope_thin : c_.wall_force_small_slope_thick) * dG;
+  }
+  return pc;
+}
+
+double TwoLayerModel::potential_difference(Layer l, const Edge& e, const PushCorrection& pc) const {
+  return mu_[l][e.i] - mu_[l][e.j] + pc.value[l];
+}
+
+double TwoLayerModel::driving_difference(Layer l, const Edge& e, double coupling,
+                                         const PushCorrection& pc) const {
+  return potential_difference(l, e, pc) + coupling * potential_difference(other(l), e, pc);
 }
 
 void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
@@ -247,7 +267,8 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
     for (const Edge& e : edges_) {
       const Overburden ob = overburden(h, e); // once per edge: the flux and the cross scale
       const double m = l == small_layer ? m0 * ob.factor : m0;
-      const double xi = driving_difference(mu_, l, e, cross_coupling(h, l, e, ob).g);
+      const double xi =
+          driving_difference(l, e, cross_coupling(h, l, e, ob).g, push_correction(h, e));
       const UpwindWeights u = upwind(xi, upwind_width_);
       const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
@@ -284,16 +305,19 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
       const Overburden ob = overburden(h, e);
       const CrossCoupling g = cross_coupling(h, l, e, ob);
-      const UpwindWeights u = upwind(driving_difference(mu_, l, e, g.g), upwind_width_);
+      const PushCorrection pc = push_correction(h, e);
+      const UpwindWeights u = upwind(driving_difference(l, e, g.g, pc), upwind_width_);
       const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
       // The overburden scales the bottom layer's own mobility only.
       const double a = m0 * (l == small_layer ? ob.factor : 1.0) * e.k;
       // d xi / du for u = h_l,i  h_l,j  h_o,i  h_o,j, xi = dmu_l + g dmu_o.
-      const double dmu_o = mu_[o][e.i] - mu_[o][e.j];
-      const double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross,
-                               -cross};
-      const double d_oth[4] = {cross_o, -cross_o, potential_slope(h, o, e.i),
-                               -potential_slope(h, o, e.j)};
+      const double dmu_o = potential_difference(o, e, pc);
+      double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross, -cross};
+      double d_oth[4] = {cross_o, -cross_o, potential_slope(h, o, e.i),
+                         -potential_slope(h, o, e.j)};
+      const int hb_col = l == big_layer ? 0 : 2; // the pushes depend on h_b (cols or cols + 1)
+      d_own[hb_col] += pc.dhb[l], d_own[hb_col + 1] += pc.dhb[l];
+      d_oth[hb_col] += pc.dhb[o], d_oth[hb_col + 1] += pc.dhb[o];
       const unsigned int cols[4] = {index(l, e.i), index(l, e.j), index(o, e.i), index(o, e.j)};
       double dxi[4];
       for (int c = 0; c < 4; ++c) dxi[c] = d_own[c] + g.g * d_oth[c] + dmu_o * g.dg[c];

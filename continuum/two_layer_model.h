@@ -99,7 +99,8 @@ public:
   /// E = int r (K g h_b^2/2 - f_b G h_b) + K g h_s^2/2 - f_s G h_s + r K g h_b h_s
   ///       + r (D_b/m_b) phi(h_b) + (D_s/m_s) phi(h_s),  phi(h) = (h+e) ln(h+e) - h,
   /// G(y) = int_0^y g (y itself for a uniform push),
-  /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow.
+  /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow (with pushes
+  /// independent of h_b; otherwise they have no potential and E, taken at f_l, need not fall).
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
   /// L^2 / (m_l K g H_l + D_l), H_l the layer's mean thickness (m_s and D_s at the mean h_b):
@@ -140,9 +141,19 @@ private:
   Overburden overburden(const Vector& h, const Edge& e) const;
   /// `ob`: the edge's overburden(h, e), which scales the cross scales by sqrt(phi)^(+-1).
   CrossCoupling cross_coupling(const Vector& h, Layer l, const Edge& e, const Overburden& ob) const;
+  /// Each layer's push beyond f_l on an edge: -(f_l(H_b) - f_l) (G_i - G_j), added to its
+  /// potential difference (G the push coordinate, H_b the edge's mean h_b), and its derivative
+  /// in h_b at either node. Edge-local, so it has no potential.
+  struct PushCorrection {
+    std::array<double, 2> value{{0, 0}}, dhb{{0, 0}}; ///< by Layer
+  };
+  PushCorrection push_correction(const Vector& h, const Edge& e) const;
   void potentials(const Vector& h) const; ///< both layers' mu at the nodes, into mu_
-  double driving_difference(const std::array<std::vector<double>, 2>& mu, Layer l, const Edge& e,
-                            double coupling) const;
+  /// Layer l's potential difference on edge e (with its push correction from `pc`).
+  double potential_difference(Layer l, const Edge& e, const PushCorrection& pc) const;
+  /// xi = dmu_l + coupling dmu_o on edge e, from mu_.
+  double driving_difference(Layer l, const Edge& e, double coupling,
+                            const PushCorrection& pc) const;
   static Layer other(Layer l) { return l == big_layer ? small_layer : big_layer; }
   double potential(const Vector& h, Layer l, unsigned int node) const;
   double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l

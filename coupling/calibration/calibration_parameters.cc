@@ -48,7 +48,18 @@ void CalibrationParameters::declare(ParameterRegistry& r) {
         "unchanged); 0: none. Per frequency it adds the unforced run and the largest small-"
         "layer force of both signs, and the table gets small_overburden_rate = -d ln m_s / d "
         "h_b from the two cells' m_s. That rate's error is reported, not targeted (it does not "
-        "extend the runs). Allowed: 0, or at least 0.1 away from 1.");
+        "extend the runs). The pushes there against the scene's give wall_force_big_slope_"
+        "thick and wall_force_small_slope_thick (d f_l / d h_b above the scene's h_b). "
+        "Allowed: 0, or [1.1, 4].");
+  // The same fill study: f_b - f_s at 120 rpm is 0.001 g at half the big fill, 0.034 at the
+  // scene's: the differential push vanishes where the big layer thins.
+  r.add("thin fill", thin_fill, "-", 0, 0.9,
+        "Big-grain count of a third, thinner cell relative to the scene's (its small grains "
+        "unchanged); 0: none. Per frequency it adds the unforced run and the largest small-"
+        "layer force of both signs; the pushes there against the scene's give "
+        "wall_force_big_slope_thin and wall_force_small_slope_thin (d f_l / d h_b below the "
+        "scene's h_b), with the scene's m_b and chi (a force on the small layer does not "
+        "measure them). Errors reported, not targeted. Allowed: 0, or (0, 0.9].");
   r.add_text("cache directory", cache_directory,
              "Folder of the short runs, one subfolder per run named by a hash of its "
              "parameters: a rerun or a longer frequency list reuses (or extends) what is "
@@ -77,10 +88,11 @@ void CalibrationParameters::check() const {
     throw ParameterError("calibration/max window cycles = " + format_number(max_window_cycles) +
                          " is below calibration/window cycles = " + format_number(window_cycles) +
                          " (allowed: >= the window)");
-  if (overburden_fill != 0 && std::abs(overburden_fill - 1) < 0.1)
+  if (overburden_fill != 0 && overburden_fill < 1.1)
     throw ParameterError("calibration/overburden fill = " + format_number(overburden_fill) +
-                         ": the two cells' big-grain fills would be too close to give the "
-                         "rate (allowed: 0, or a value in [0, 4] at least 0.1 away from 1)");
+                         ": the overburden cell must hold more big grains than the scene's, "
+                         "enough to give the rate (allowed: 0, or [1.1, 4]; a thinner cell is "
+                         "calibration/thin fill)");
   if (cache_directory.empty())
     throw ParameterError("calibration/cache directory is empty (allowed: a folder name)");
 }

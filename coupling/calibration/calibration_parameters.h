@@ -26,6 +26,11 @@ struct CalibrationParameters {
   /// m_s there against m_s at the scene's fill gives the rate at which the small layer's
   /// mobility falls with the weight of big grains over it.
   double overburden_fill = 1.6;
+  /// Big-grain fill of a thinner cell (0: none): the pushes there against the scene's give
+  /// how they change where the big layer thins.
+  double thin_fill = 0.5;
+  /// The cells of other fills that run: {overburden fill, thin fill}, 0 for one that does not.
+  std::vector<double> other_fills() const { return {overburden_fill, thin_fill}; }
   std::string cache_directory = "ratchet-calibration-cache";
   std::string output_directory = "ratchet-calibration";
 

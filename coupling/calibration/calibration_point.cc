@@ -27,17 +27,18 @@ std::string CalibrationPoint::label() const {
 }
 
 std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes,
-                                            double overburden_fill) {
+                                            const std::vector<double>& other_fills) {
   std::vector<CalibrationPoint> points{{rpm, 0, 0}};
   for (int layer = 0; layer < 2; ++layer)
     for (double a : magnitudes)
       for (double sign : {1.0, -1.0})
         points.push_back(layer == 0 ? CalibrationPoint{rpm, sign * a, 0}
                                     : CalibrationPoint{rpm, 0, sign * a});
-  if (overburden_fill > 0 && !magnitudes.empty()) {
-    const double a = *std::max_element(magnitudes.begin(), magnitudes.end());
-    for (double force : {0.0, a, -a}) points.push_back({rpm, 0, force, overburden_fill});
-  }
+  for (double fill : other_fills)
+    if (fill > 0 && !magnitudes.empty()) {
+      const double a = *std::max_element(magnitudes.begin(), magnitudes.end());
+      for (double force : {0.0, a, -a}) points.push_back({rpm, 0, force, fill});
+    }
   return points;
 }
 

@@ -25,10 +25,10 @@ struct CalibrationPoint {
 };
 
 /// The runs of one frequency: unforced, then each magnitude with both signs on the big layer,
-/// then on the small one; then, for overburden_fill > 0, the overburden cell's: unforced and
-/// the largest magnitude of both signs on the small layer.
+/// then on the small one; then, for each big fill of `other_fills` (0s skipped), that cell's:
+/// unforced and the largest magnitude of both signs on the small layer.
 std::vector<CalibrationPoint> design_points(double rpm, const std::vector<double>& magnitudes,
-                                            double overburden_fill = 0);
+                                            const std::vector<double>& other_fills = {});
 
 /// Parameter values "section/name" -> value, as a job's definition lists them
 /// (definition_values in coupling/jobs/job.h).

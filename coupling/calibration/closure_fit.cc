@@ -72,6 +72,47 @@ DriftFit fit_drift(const std::vector<CalibrationPoint>& points,
   return d;
 }
 
+/// u = c + a F_s for one layer over runs that force the small layer only, errors inflated as
+/// fit_drift's. `at` prefixes messages.
+WeightedFit fit_small_force_line(const std::vector<CalibrationPoint>& points,
+                                 const std::vector<PointMeasurement>& measured, bool big,
+                                 const std::string& at) {
+  std::vector<std::vector<double>> design;
+  std::vector<double> y, sigma;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Estimate& u = big ? measured[k].drift_big : measured[k].drift_small;
+    design.push_back({1.0, points[k].force_small});
+    y.push_back(u.value);
+    sigma.push_back(u.error);
+  }
+  WeightedFit f;
+  try {
+    f = weighted_least_squares(design, y, sigma);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(at + e.what());
+  }
+  const double inflation = f.dof > 0 ? std::sqrt(std::max(1.0, f.reduced_chi2())) : 1.0;
+  for (auto& row : f.covariance)
+    for (auto& v : row) v *= inflation * inflation;
+  return f;
+}
+
+/// The pushes {f_b, f_s} that give the free drifts c_b, c_s with the model's matrix at
+/// thicknesses (hb, hs), mobilities m_b, m_s, coupling chi (clamped to the gradient-flow limit)
+/// and r; NaN where the matrix is singular (a layer that does not move).
+double model_push(double c_b, double c_s, double m_b, double m_s, double chi, double r, double hb,
+                  double hs, int layer) {
+  continuum::ClosureValues v;
+  v.mobility_big = m_b, v.mobility_small = m_s;
+  v.mobility_coupling = std::clamp(chi, -1.0, 1.0);
+  v.pressure_factor = r, v.density_ratio = 1;
+  try {
+    return v.push_for_free_drift(c_b, c_s, hb, hs)[static_cast<std::size_t>(layer)];
+  } catch (const std::invalid_argument&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
 } // namespace
 
 FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
@@ -165,19 +206,11 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   auto root = [shape](double x) { return shape * std::sqrt(std::max(x, 0.0)); };
   c.mobility_coupling =
       Estimate{chi_of(theta), 0.5 * (root(q.value + q.error) - root(q.value - q.error)), c.runs};
-  auto model_push = [&, r](const std::vector<double>& t, int layer) {
-    continuum::ClosureValues v;
-    v.mobility_big = t[1], v.mobility_small = t[5];
-    v.mobility_coupling = std::clamp(chi_of(t), -1.0, 1.0);
-    v.pressure_factor = r, v.density_ratio = 1;
-    try {
-      return v.push_for_free_drift(t[0], t[3], hb, hs)[static_cast<std::size_t>(layer)];
-    } catch (const std::invalid_argument&) {
-      return std::numeric_limits<double>::quiet_NaN(); // a layer that does not move
-    }
+  auto push = [&, r](const std::vector<double>& t, int layer) {
+    return model_push(t[0], t[3], t[1], t[5], chi_of(t), r, hb, hs, layer);
   };
-  c.wall_force_big = estimate([&](const std::vector<double>& t) { return model_push(t, 0); });
-  c.wall_force_small = estimate([&](const std::vector<double>& t) { return model_push(t, 1); });
+  c.wall_force_big = estimate([&](const std::vector<double>& t) { return push(t, 0); });
+  c.wall_force_small = estimate([&](const std::vector<double>& t) { return push(t, 1); });
   c.reciprocity =
       estimate([&, r](const std::vector<double>& t) { return r * hb * t[2] / (hs * t[4]); });
 
@@ -204,35 +237,23 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
 void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& points,
                     const std::vector<PointMeasurement>& measured, double big_thickness) {
   const std::string at = "calibration at " + std::to_string(c.rpm) + " rpm, overburden cell: ";
-  std::vector<std::vector<double>> design;
-  std::vector<double> y, sigma;
   const PointMeasurement* unforced = nullptr;
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    design.push_back({1.0, points[k].force_small});
-    y.push_back(measured[k].drift_small.value);
-    sigma.push_back(measured[k].drift_small.error);
+  for (std::size_t k = 0; k < points.size(); ++k)
     if (points[k].force_small == 0 && points[k].force_big == 0) unforced = &measured[k];
-  }
   if (!unforced) throw std::invalid_argument(at + "no run without an imposed force");
-  WeightedFit f;
-  try {
-    f = weighted_least_squares(design, y, sigma);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(at + e.what());
-  }
-  // As fit_drift: a misfit beyond the block errors widens the bar.
-  const double inflation = f.dof > 0 ? std::sqrt(std::max(1.0, f.reduced_chi2())) : 1.0;
+  // A misfit beyond the block errors widens the bar (in the covariance already).
+  const WeightedFit f = fit_small_force_line(points, measured, false, at);
   c.overburden_big_thickness = big_thickness;
-  c.overburden_mobility_small = {f.coefficients[1], inflation * std::sqrt(f.covariance[1][1]),
+  c.overburden_mobility_small = {f.coefficients[1], std::sqrt(f.covariance[1][1]),
                                  static_cast<int>(points.size())};
   c.overburden_diffusion_small = unforced->diffusion_small;
-  const double c0 = f.coefficients[0], m0 = f.coefficients[1], scale = inflation * inflation;
-  c.overburden_free_drift_small = {c0, inflation * std::sqrt(f.covariance[0][0]),
+  const double c0 = f.coefficients[0], m0 = f.coefficients[1];
+  c.overburden_free_drift_small = {c0, std::sqrt(f.covariance[0][0]),
                                    static_cast<int>(points.size())};
   // c/m by linear propagation with the fit's covariance of (c, m).
-  const double var =
-      scale * (f.covariance[0][0] / (m0 * m0) + c0 * c0 * f.covariance[1][1] / std::pow(m0, 4) -
-               2 * c0 * f.covariance[0][1] / std::pow(m0, 3));
+  const double var = f.covariance[0][0] / (m0 * m0) +
+                     c0 * c0 * f.covariance[1][1] / std::pow(m0, 4) -
+                     2 * c0 * f.covariance[0][1] / std::pow(m0, 3);
   c.overburden_diagonal_push_small = {c0 / m0, std::sqrt(std::max(0.0, var)),
                                       static_cast<int>(points.size())};
   const Estimate &m = c.mobility_small, &m2 = c.overburden_mobility_small;
@@ -256,6 +277,62 @@ void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& p
           c.runs + m2.blocks};
     }
   }
+}
+
+ThicknessCell fit_thickness_cell(const FrequencyClosures& c, const CellLayers& cell,
+                                 const std::vector<CalibrationPoint>& points,
+                                 const std::vector<PointMeasurement>& measured,
+                                 double big_thickness, const std::string& name) {
+  const std::string at = "calibration at " + std::to_string(c.rpm) + " rpm, " + name + ": ";
+  const WeightedFit b = fit_small_force_line(points, measured, true, at);
+  const WeightedFit s = fit_small_force_line(points, measured, false, at);
+  // theta = (c_b', a_b, c_s', m_s'): two independent fits, a block-diagonal covariance.
+  std::vector<double> theta = b.coefficients;
+  theta.insert(theta.end(), s.coefficients.begin(), s.coefficients.end());
+  std::vector<std::vector<double>> cov(4, std::vector<double>(4, 0.0));
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      cov[i][j] = b.covariance[i][j], cov[i + 2][j + 2] = s.covariance[i][j];
+  const int runs = static_cast<int>(points.size());
+  auto estimate = [&](const std::function<double(const std::vector<double>&)>& g) {
+    return Estimate{g(theta), propagated_error(g, theta, cov), runs};
+  };
+  const double r = std::min(c.pressure_factor.value * cell.density_ratio, 1.0);
+  const double m_b = c.mobility_big.value, chi = c.mobility_coupling.value;
+  const double hb = big_thickness, hs = c.small_thickness;
+  auto push = [&](const std::vector<double>& t, int layer) {
+    return model_push(t[0], t[2], m_b, t[3], chi, r, hb, hs, layer);
+  };
+  ThicknessCell cell_fit;
+  cell_fit.big_thickness = big_thickness;
+  cell_fit.free_drift_big = {theta[0], std::sqrt(cov[0][0]), runs};
+  cell_fit.free_drift_small = {theta[2], std::sqrt(cov[2][2]), runs};
+  cell_fit.mobility_small = {theta[3], std::sqrt(cov[3][3]), runs};
+  // As for the overburden rate: only where the small layer's mobility stands above its noise
+  // (two standard errors); below its fluidisation the push of a layer that hardly moves is
+  // noise over noise.
+  const Estimate& m_s = cell_fit.mobility_small;
+  if (!(m_s.value - 2 * m_s.error > 0)) return cell_fit;
+  cell_fit.wall_force_big = estimate([&](const std::vector<double>& t) { return push(t, 0); });
+  cell_fit.wall_force_small = estimate([&](const std::vector<double>& t) { return push(t, 1); });
+  return cell_fit;
+}
+
+void fit_push_slopes(FrequencyClosures& c) {
+  auto slope = [&](const Estimate& scene, const Estimate& other, double h_other) {
+    const double dh = c.big_thickness - h_other;
+    if (!std::isfinite(h_other) || !(std::abs(dh) > 0)) return Estimate{NAN, NAN, 0};
+    return Estimate{(scene.value - other.value) / dh,
+                    std::sqrt(scene.error * scene.error + other.error * other.error) / std::abs(dh),
+                    scene.blocks + other.blocks};
+  };
+  const ThicknessCell &thin = c.thin_cell, &thick = c.thick_cell;
+  c.wall_force_big_slope_thin = slope(c.wall_force_big, thin.wall_force_big, thin.big_thickness);
+  c.wall_force_small_slope_thin =
+      slope(c.wall_force_small, thin.wall_force_small, thin.big_thickness);
+  c.wall_force_big_slope_thick = slope(c.wall_force_big, thick.wall_force_big, thick.big_thickness);
+  c.wall_force_small_slope_thick =
+      slope(c.wall_force_small, thick.wall_force_small, thick.big_thickness);
 }
 
 } // namespace ratchet

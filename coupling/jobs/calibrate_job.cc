@@ -62,21 +62,25 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
   cell_.small_thickness = cell_small * grains.mass(dem::small) / density[dem::small] / cell_area;
   cell_.density_ratio = grains.density_ratio;
   // As point_overrides scales it: the scene's big count times the fill, rounded.
-  const double fill = calibration_.overburden_fill;
-  overburden_big_thickness_ =
-      big_count(fill) * grains.mass(dem::big) / density[dem::big] / cell_area;
-  if (fill > 0 && std::abs(big_count(fill) - cell_big) < 1)
-    throw ParameterError("calibration/overburden fill = " + format_number(fill) +
-                         ": the overburden cell would hold as many big grains as the scene's "
-                         "cell (" +
-                         format_number(cell_big) +
-                         "); allowed: a fill that changes the cell's big count");
+  auto big_thickness = [&](double fill, const char* name) {
+    const double count = big_count(fill);
+    if (fill > 0 && (std::abs(count - cell_big) < 1 || count < 1))
+      throw ParameterError("calibration/" + std::string(name) + " = " + format_number(fill) +
+                           ": that cell would hold " + format_number(count) +
+                           " big grains against the scene's cell's " + format_number(cell_big) +
+                           "; allowed: a fill that changes the cell's big count and leaves at "
+                           "least one");
+    return count * grains.mass(dem::big) / density[dem::big] / cell_area;
+  };
+  overburden_big_thickness_ = big_thickness(calibration_.overburden_fill, "overburden fill");
+  thin_big_thickness_ = big_thickness(calibration_.thin_fill, "thin fill");
   // The short runs' case checked now at the end frequencies and the largest force (the rest
   // differ only in N and F), so that a bad combination fails before the first run.
   std::vector<CalibrationPoint> checked;
   for (double rpm : {calibration_.frequencies.front(), calibration_.frequencies.back()}) {
     checked.push_back({rpm, calibration_.body_forces.back(), 0});
-    if (fill > 0) checked.push_back({rpm, 0, calibration_.body_forces.back(), fill});
+    for (double fill : calibration_.other_fills())
+      if (fill > 0) checked.push_back({rpm, 0, calibration_.body_forces.back(), fill});
   }
   for (const CalibrationPoint& p : checked) {
     try {
@@ -93,7 +97,8 @@ std::string CalibrateJob::prepare(const std::string& /*case_dir*/, bool /*resumi
                 "%zu frequencies %g-%g rpm, %zu runs each in a periodic cell of %d section(s)",
                 calibration_.frequencies.size(), calibration_.frequencies.front(),
                 calibration_.frequencies.back(),
-                design_points(0, calibration_.body_forces, fill).size(), calibration_.sections);
+                design_points(0, calibration_.body_forces, calibration_.other_fills()).size(),
+                calibration_.sections);
   return text;
 }
 
@@ -188,7 +193,7 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
   for (double rpm : calibration_.frequencies)
     plan_.push_back({rpm,
                      calibration_.window_cycles,
-                     design_points(rpm, calibration_.body_forces, calibration_.overburden_fill),
+                     design_points(rpm, calibration_.body_forces, calibration_.other_fills()),
                      {},
                      {},
                      false});
@@ -265,17 +270,30 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
 
     for (auto& f : plan_) {
       if (f.done) continue;
-      // The scene's cell gives the closures; the overburden cell, m_s under more big grains.
-      std::vector<CalibrationPoint> points[2];
-      std::vector<PointMeasurement> measured[2];
+      // The scene's cell gives the closures; the overburden cell m_s and the pushes under
+      // more big grains, the thin cell the pushes under fewer.
+      enum { scene, overburden, thin };
+      std::vector<CalibrationPoint> points[3];
+      std::vector<PointMeasurement> measured[3];
       for (std::size_t k = 0; k < f.points.size(); ++k) {
-        points[f.points[k].overburden()].push_back(f.points[k]);
-        measured[f.points[k].overburden()].push_back(f.runs[k].measured);
+        const double fill = f.points[k].big_fill;
+        const int cell = fill == 1 ? scene : fill == calibration_.thin_fill ? thin : overburden;
+        points[cell].push_back(f.points[k]);
+        measured[cell].push_back(f.runs[k].measured);
       }
-      f.closures =
-          fit_closures(f.rpm, points[0], measured[0], cell_, calibration_.target_relative_error);
-      if (!points[1].empty())
-        fit_overburden(f.closures, points[1], measured[1], overburden_big_thickness_);
+      f.closures = fit_closures(f.rpm, points[scene], measured[scene], cell_,
+                                calibration_.target_relative_error);
+      if (!points[overburden].empty()) {
+        fit_overburden(f.closures, points[overburden], measured[overburden],
+                       overburden_big_thickness_);
+        f.closures.thick_cell =
+            fit_thickness_cell(f.closures, cell_, points[overburden], measured[overburden],
+                               overburden_big_thickness_, "overburden cell");
+      }
+      if (!points[thin].empty())
+        f.closures.thin_cell = fit_thickness_cell(f.closures, cell_, points[thin], measured[thin],
+                                                  thin_big_thickness_, "thin cell");
+      fit_push_slopes(f.closures);
       const bool capped = f.window >= calibration_.max_window_cycles - 1e-9;
       if (talk)
         std::printf("[calibrate] N = %g rpm, window %g cycles: m_b = %.4g +- %.2g, m_s = %.4g "

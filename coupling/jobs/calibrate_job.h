@@ -54,6 +54,7 @@ private:
   ParameterValues scene_values_;
   CellLayers cell_;                     ///< the periodic cell's layer thicknesses
   double overburden_big_thickness_ = 0; ///< h_b of the overburden cell [d_s]
+  double thin_big_thickness_ = 0;       ///< h_b of the thin cell [d_s]
 };
 
 } // namespace ratchet

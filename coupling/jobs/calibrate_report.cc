@@ -65,6 +65,26 @@ std::vector<Column> closure_columns() {
   estimate("overburden_diagonal_push_small", &FrequencyClosures::overburden_diagonal_push_small);
   c.push_back({"overburden_big_thickness",
                [](const FrequencyClosures& f) { return f.overburden_big_thickness; }});
+  auto cell = [&](const std::string& prefix, ThicknessCell FrequencyClosures::*t) {
+    auto part = [&](const std::string& name, Estimate ThicknessCell::*e) {
+      c.push_back({prefix + name, [t, e](const FrequencyClosures& f) { return (f.*t.*e).value; }});
+      c.push_back({prefix + name + "_error",
+                   [t, e](const FrequencyClosures& f) { return (f.*t.*e).error; }});
+    };
+    c.push_back({prefix + "big_thickness",
+                 [t](const FrequencyClosures& f) { return (f.*t).big_thickness; }});
+    part("mobility_small", &ThicknessCell::mobility_small);
+    part("free_drift_big", &ThicknessCell::free_drift_big);
+    part("free_drift_small", &ThicknessCell::free_drift_small);
+    part("wall_force_big", &ThicknessCell::wall_force_big);
+    part("wall_force_small", &ThicknessCell::wall_force_small);
+  };
+  cell("thin_cell_", &FrequencyClosures::thin_cell);
+  cell("thick_cell_", &FrequencyClosures::thick_cell);
+  estimate("wall_force_big_slope_thin", &FrequencyClosures::wall_force_big_slope_thin);
+  estimate("wall_force_big_slope_thick", &FrequencyClosures::wall_force_big_slope_thick);
+  estimate("wall_force_small_slope_thin", &FrequencyClosures::wall_force_small_slope_thin);
+  estimate("wall_force_small_slope_thick", &FrequencyClosures::wall_force_small_slope_thick);
   c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
   c.push_back({"linearity_small", [](const FrequencyClosures& f) { return f.linearity_small; }});
   c.push_back({"cell_big_thickness", [](const FrequencyClosures& f) { return f.big_thickness; }});
@@ -103,10 +123,32 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
       !r.closures.empty() && std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
         return std::isfinite(f.overburden_big_thickness);
       });
+  // The push slopes where every frequency has that cell (calibration/thin fill, overburden
+  // fill); they refer to h_ref, the scene cell's h_b, as the overburden rate does.
+  auto every = [&](ThicknessCell FrequencyClosures::*t) {
+    return !r.closures.empty() &&
+           std::all_of(r.closures.begin(), r.closures.end(),
+                       [t](const auto& f) { return std::isfinite((f.*t).big_thickness); });
+  };
+  const bool with_thin = every(&FrequencyClosures::thin_cell);
+  const bool with_thick = every(&FrequencyClosures::thick_cell);
+  std::vector<std::pair<std::string, Estimate FrequencyClosures::*>> slopes;
+  if (with_thin)
+    slopes.insert(
+        slopes.end(),
+        {{"wall_force_big_slope_thin", &FrequencyClosures::wall_force_big_slope_thin},
+         {"wall_force_small_slope_thin", &FrequencyClosures::wall_force_small_slope_thin}});
+  if (with_thick)
+    slopes.insert(
+        slopes.end(),
+        {{"wall_force_big_slope_thick", &FrequencyClosures::wall_force_big_slope_thick},
+         {"wall_force_small_slope_thick", &FrequencyClosures::wall_force_small_slope_thick}});
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
        "diffusion_small,pressure_factor,mobility_coupling"
-    << (with_k ? ",earth_pressure" : "")
-    << (with_overburden ? ",small_overburden_rate,overburden_reference_thickness" : "") << "\n";
+    << (with_k ? ",earth_pressure" : "") << (with_overburden ? ",small_overburden_rate" : "")
+    << (with_overburden || with_thin ? ",overburden_reference_thickness" : "");
+  for (const auto& slope : slopes) s << "," << slope.first;
+  s << "\n";
   for (const auto& f : r.closures) {
     std::vector<std::pair<const char*, const Estimate*>> closures = {
         {"wall_force_big", &f.wall_force_big},   {"wall_force_small", &f.wall_force_small},
@@ -164,7 +206,25 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
                            " rpm lies outside [-100, 100] /d_s; written as " + "the limit");
         rate = std::clamp(rate, -100.0, 100.0);
       }
-      s << "," << number(rate) << "," << number(f.big_thickness);
+      s << "," << number(rate);
+    }
+    if (with_overburden || with_thin) s << "," << number(f.big_thickness);
+    for (const auto& [name, member] : slopes) {
+      // Undetermined where a layer does not move in one of the cells (a singular matrix);
+      // there the push keeps its scene value.
+      double slope = (f.*member).value;
+      if (!std::isfinite(slope)) {
+        warnings.push_back(name + " at " + number(f.rpm) +
+                           " rpm is undetermined (a layer that does not move in the scene's "
+                           "or the other cell); written as 0");
+        slope = 0;
+      }
+      if (std::abs(slope) > 100) { // the table's range (continuum/closures.cc)
+        warnings.push_back(name + " = " + number(slope) + " at " + number(f.rpm) +
+                           " rpm lies outside [-100, 100] g/d_s; written as the limit");
+        slope = std::clamp(slope, -100.0, 100.0);
+      }
+      s << "," << number(slope);
     }
     s << "\n";
   }

@@ -88,12 +88,21 @@ TEST(MobilityCoupling, CrossMobilitiesAreReciprocalAndThePushGivesTheFreeDrift) 
 // layers wet (no clamp active) and the coupling strong. Central differences with step
 // delta err by delta^2 f'''/6 plus round-off eps |f| / delta: with delta = 1e-6 and
 // |f'''| <= 2 D/(m h^3) ~ 1e3 for h >= 0.05, both are below 1e-8 of the largest entry.
-// The overburden factor exp(-beta (h_b - h_ref)) adds terms of the same size for |beta| <= 2.
+// The overburden factor exp(-beta (h_b - h_ref)) adds terms of the same size for |beta| <= 2;
+// pushes that depend on h_b (slopes of the default scene's size, 0.05 g/d_s, on both sides of
+// h_ref) add terms linear in h, exact under central differences.
 TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
-  const std::pair<double, double> cases[] = {{0.0, 0.0}, {0.9, 0.0}, {-0.5, 0.0},
-                                             {0.0, 1.3}, {0.9, 2.0}, {-0.5, -0.8}};
-  for (const auto& [chi, beta] : cases) {
-    TwoLayerModel model(10.0, 12, coupled(chi, 0.8, beta));
+  struct Case {
+    double chi, beta, push_slope;
+  };
+  const Case cases[] = {{0.0, 0.0, 0.0},  {0.9, 0.0, 0.0},  {-0.5, 0.0, 0.0},
+                        {0.0, 1.3, 0.0},  {0.9, 2.0, 0.0},  {-0.5, -0.8, 0},
+                        {0.0, 0.0, 0.05}, {0.9, 1.3, 0.05}, {-0.5, 0.0, -0.08}};
+  for (const auto& [chi, beta, slope] : cases) {
+    ClosureValues c = coupled(chi, 0.8, beta);
+    c.wall_force_big_slope_thin = slope, c.wall_force_big_slope_thick = -0.5 * slope;
+    c.wall_force_small_slope_thin = -slope, c.wall_force_small_slope_thick = 0.7 * slope;
+    TwoLayerModel model(10.0, 12, c);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> thickness(0.05, 1.5);
     Vector h(2 * model.nodes());
@@ -120,9 +129,10 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
         }
       }
     }
-    std::printf("chi = %.1f, beta = %.1f: largest |J - J_fd| = %.2e of max |J| = %.2e\n", chi, beta,
-                worst, scale);
-    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta;
+    std::printf("chi = %.1f, beta = %.1f, push slope %.2f: largest |J - J_fd| = %.2e of max |J| "
+                "= %.2e\n",
+                chi, beta, slope, worst, scale);
+    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta << ", slope " << slope;
   }
 }
 

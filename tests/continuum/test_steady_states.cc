@@ -99,6 +99,37 @@ TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtSecondOrder) {
   expect_second_order(errors);
 }
 
+// A push that grows with the layer's thickness, f(h) = f + s (h - h_ref) (wall force big slope
+// thick, h > h_ref everywhere), has no potential; the steady state of one layer (K g = 1, D =
+// 0) still has zero flux, so dh/dy = f(h): h = h_ref - f/s + A e^(s y), A set by the volume.
+// The discrete zero-flux condition across an edge, h_j - h_i = dy f((h_i + h_j)/2), is the
+// midpoint rule for that ODE: second order, as for the wedge.
+TEST(ContinuumSteadyState, ThicknessDependentPushGivesTheExponentialProfileAtSecondOrder) {
+  const double L = 20, f = 0.05, s = 0.05, h_ref = 0.2, H0 = 1.0, V = H0 * L;
+  const double shift = h_ref - f / s; // h = shift + A e^(s y)
+  const double A = (V - shift * L) * s / (std::exp(s * L) - 1);
+  ASSERT_GT(shift + A, h_ref); // the profile stays on the thick side of h_ref
+  std::vector<double> errors;
+  for (unsigned int cells : {40u, 80u, 160u}) {
+    ClosureValues c = closures(f, 0.0, 0.5);
+    c.wall_force_big_slope_thick = s, c.overburden_reference_thickness = h_ref;
+    TwoLayerModel model(L, cells, c);
+    Vector h = model.make_state(H0, 0.0);
+    TimeParameters time;
+    time.end_time = 1e5, time.output_interval = 1e3, time.steady_tolerance = 1e-6;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    EXPECT_TRUE(report.steady) << cells << " cells";
+    expect_invariants(report, model, h, time.relative_tolerance);
+    const double error =
+        l1_distance(model, h, big_layer, [&](double y) { return shift + A * std::exp(s * y); }) / V;
+    std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
+                report.steps, report.time);
+    errors.push_back(error);
+  }
+  expect_second_order(errors);
+}
+
 namespace {
 
 /// The KKT state of section 3.4 (K g = 1, D = 0) for heads a = f_s y + l_s, b = f_b y + l_b:

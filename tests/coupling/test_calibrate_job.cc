@@ -49,13 +49,14 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   const fs::path cache = dir / "cache";
   ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "a"), 0);
   // One frequency, one magnitude: the unforced run and +-F on each layer, and the overburden
-  // cell's unforced run and +-F on the small layer (calibration/overburden fill, default 1.6).
+  // and thin cells' unforced run and +-F on the small layer (calibration/overburden fill and
+  // thin fill, default 1.6 and 0.5).
   io::Json s = io::read_json((dir / "a" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["total"].get<int>(), 8);
+  EXPECT_EQ(s["runs"]["total"].get<int>(), 11);
   EXPECT_EQ(s["runs"]["cached"].get<int>(), 0);
   // A window of 1 cycle cannot meet 5 %, so the runs were extended once, to the cap: made
   // in this invocation, so "ran".
-  EXPECT_EQ(s["runs"]["ran"].get<int>(), 8);
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 11);
   EXPECT_NEAR(s["per_frequency"][0]["window_cycles"].get<double>(), 2.0, 1e-3);
 
   const auto table = continuum::ClosureTable::read_csv((dir / "a" / "closures.csv").string());
@@ -81,19 +82,31 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   // The table holds calibration.csv's rate, or 0 where that is undetermined (NaN).
   const double rate = cell("small_overburden_rate");
   EXPECT_EQ(v.small_overburden_rate, std::isnan(rate) ? 0.0 : rate);
+  // The thin cell: 22 big grains; the pushes' slopes in the table are calibration.csv's, or 0
+  // where undetermined, on both sides of h_ref.
+  EXPECT_NEAR(cell("thin_cell_big_thickness") / cell("cell_big_thickness"), 22.0 / 44, 1e-9);
+  const std::pair<const char*, double> slopes[] = {
+      {"wall_force_big_slope_thin", v.wall_force_big_slope_thin},
+      {"wall_force_small_slope_thin", v.wall_force_small_slope_thin},
+      {"wall_force_big_slope_thick", v.wall_force_big_slope_thick},
+      {"wall_force_small_slope_thick", v.wall_force_small_slope_thick}};
+  for (const auto& [name, in_table] : slopes) {
+    const double slope = cell(name);
+    EXPECT_EQ(in_table, std::isnan(slope) ? 0.0 : slope) << name;
+  }
   EXPECT_THROW(table.at(110, 60, {}), std::invalid_argument); // outside: an error, not a guess
 
   // The same calibration again: everything from the cache, the same table byte for byte.
   ASSERT_EQ(calibrate(tiny_calibration(cache, "105"), dir / "b"), 0);
   s = io::read_json((dir / "b" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["cached"].get<int>(), 8);
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 11);
   EXPECT_EQ(testing::read_text(dir / "a" / "closures.csv"),
             testing::read_text(dir / "b" / "closures.csv"));
   // A longer list: only the new frequency's runs are made.
   ASSERT_EQ(calibrate(tiny_calibration(cache, "100, 105"), dir / "c"), 0);
   s = io::read_json((dir / "c" / "summary.json").string());
-  EXPECT_EQ(s["runs"]["cached"].get<int>(), 8);
-  EXPECT_EQ(s["runs"]["ran"].get<int>(), 8);
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 11);
+  EXPECT_EQ(s["runs"]["ran"].get<int>(), 11);
   const std::string c = testing::read_text(dir / "c" / "closures.csv"),
                     a = testing::read_text(dir / "a" / "closures.csv");
   EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";

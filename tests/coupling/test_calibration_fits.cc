@@ -3,7 +3,8 @@
 // rates of a random walk (drift and remixing), weighted least squares against its closed
 // form, and the closure fit as a round trip (drifts made from known mobilities and forces, plus
 // noise of known size, give them back within their stated errors), also for the rate at which
-// the small layer's mobility falls under a thicker big layer.
+// the small layer's mobility falls under a thicker big layer and for the pushes' slopes in h_b
+// from a thinner cell.
 #include "continuum/closures.h"
 #include "coupling/base/block_average.h"
 #include "coupling/base/least_squares.h"
@@ -194,7 +195,7 @@ TEST(CalibrationFit, ConvergesOnlyWhenEveryTabulatedClosureMeetsTheTarget) {
 // the small layer, at the given big fill; the scene's runs are unchanged before them.
 TEST(CalibrationFit, TheOverburdenCellAddsThreeSmallLayerRuns) {
   const auto plain = design_points(105, {0.05, 0.1});
-  const auto points = design_points(105, {0.05, 0.1}, 1.6);
+  const auto points = design_points(105, {0.05, 0.1}, {1.6});
   ASSERT_EQ(points.size(), plain.size() + 3);
   for (std::size_t k = 0; k < plain.size(); ++k) {
     EXPECT_FALSE(points[k].overburden());
@@ -220,7 +221,7 @@ TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
   const double thick = 1.17, beta = 1.3, factor = std::exp(-beta * (thick - 0.73));
   const double m[2][2] = {{0.6, 0}, {0, 0.45}}, f[2] = {0.05, 0.03};
   const double m_thick[2][2] = {{0.6, 0}, {0, 0.45 * factor}};
-  const auto all = design_points(120, {0.05, 0.1}, 1.6);
+  const auto all = design_points(120, {0.05, 0.1}, {1.6});
   std::vector<CalibrationPoint> scene(all.begin(), all.end() - 3), over(all.end() - 3, all.end());
   std::mt19937_64 rng(5);
   double z2 = 0;
@@ -257,6 +258,65 @@ TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
   EXPECT_THROW(
       fit_overburden(c, {over[1], over[2]}, synthetic({over[1], over[2]}, m, f, 1e-5, rng), thick),
       std::invalid_argument);
+}
+
+// Round trip of a cell of another fill (calibration/thin fill): the coupled bed of the first
+// round trip at h_b = 0.37 with known pushes f' = (0.03, 0.04) g, m_s' = 0.5, drifts u' = M'
+// (f' + F) with M' the model's matrix there (m_b, chi and r the scene's, as the fit assumes);
+// the scene at h_b = 0.73 with f = (0.06, 0.02). The fit must give f' back, and the slopes (f -
+// f') / dh, within their errors: the same tolerances as above, 4 sigma per fit and RMS z over
+// 200 fits in [0.8, 1.2]. A cell whose small layer does not move has no push: NaN, not a guess.
+TEST(CalibrationFit, RecoversThePushesOfAThinnerCellAndTheirSlopes) {
+  const CellLayers cell{0.73, 0.73, 1.0};
+  const double thin = 0.37;
+  continuum::ClosureValues scene;
+  scene.mobility_big = 0.6, scene.mobility_small = 0.45, scene.mobility_coupling = 0.5;
+  scene.pressure_factor = 0.7 / cell.big_weight_per_area(); // what the synthetic pressure gives
+  continuum::ClosureValues there = scene;
+  there.mobility_small = 0.5;
+  const auto cross = scene.cross_mobilities(0.73, 0.73),
+             cross_thin = there.cross_mobilities(thin, 0.73);
+  const double m[2][2] = {{0.6, cross[0]}, {cross[1], 0.45}}, f[2] = {0.06, 0.02};
+  const double m_thin[2][2] = {{0.6, cross_thin[0]}, {cross_thin[1], 0.5}},
+               f_thin[2] = {0.03, 0.04};
+  const auto all = design_points(120, {0.05, 0.1}, {thin / 0.73});
+  std::vector<CalibrationPoint> scene_points(all.begin(), all.end() - 3),
+      thin_points(all.end() - 3, all.end());
+  std::mt19937_64 rng(9);
+  double z2[4] = {0, 0, 0, 0};
+  const int fits = 200;
+  for (int r = 0; r < fits; ++r) {
+    FrequencyClosures c =
+        fit_closures(120, scene_points, synthetic(scene_points, m, f, 0.002, rng), cell, 0.05);
+    c.thin_cell =
+        fit_thickness_cell(c, cell, thin_points, synthetic(thin_points, m_thin, f_thin, 0.002, rng),
+                           thin, "thin cell");
+    fit_push_slopes(c);
+    ASSERT_EQ(c.thin_cell.big_thickness, thin);
+    const Estimate* got[4] = {&c.thin_cell.wall_force_big, &c.thin_cell.wall_force_small,
+                              &c.wall_force_big_slope_thin, &c.wall_force_small_slope_thin};
+    const double truth[4] = {f_thin[0], f_thin[1], (f[0] - f_thin[0]) / (0.73 - thin),
+                             (f[1] - f_thin[1]) / (0.73 - thin)};
+    for (int k = 0; k < 4; ++k) {
+      const double z = (got[k]->value - truth[k]) / got[k]->error;
+      ASSERT_LT(std::abs(z), 4) << "fit " << r << ", estimate " << k;
+      z2[k] += z * z;
+    }
+    // No thick cell: its slopes are undetermined.
+    EXPECT_TRUE(std::isnan(c.wall_force_big_slope_thick.value));
+  }
+  for (int k = 0; k < 2; ++k) { // the pushes; the slopes add the scene's (correlated) errors
+    EXPECT_GT(std::sqrt(z2[k] / fits), 0.8) << "estimate " << k;
+    EXPECT_LT(std::sqrt(z2[k] / fits), 1.2) << "estimate " << k;
+  }
+  // A small layer that does not move there: the matrix is singular, no push.
+  FrequencyClosures c =
+      fit_closures(120, scene_points, synthetic(scene_points, m, f, 1e-5, rng), cell, 0.05);
+  const double stuck[2][2] = {{0.6, 0}, {0, 0}};
+  c.thin_cell = fit_thickness_cell(c, cell, thin_points,
+                                   synthetic(thin_points, stuck, f_thin, 1e-5, rng), thin, "thin");
+  fit_push_slopes(c);
+  EXPECT_TRUE(std::isnan(c.wall_force_small_slope_thin.value));
 }
 
 } // namespace
