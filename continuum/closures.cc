@@ -316,8 +316,9 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "beta: the cross mobilities scale with sqrt of it). 0: independent of h_b.");
   r.add("overburden reference thickness", v.overburden_reference_thickness, "d_s",
         kClosureRanges[10].min, kClosureRanges[10].max,
-        "h_ref: the top layer's thickness at which mobility small and diffusion small hold "
-        "(the calibration cell's h_b).");
+        "h_ref: the top layer's thickness at which mobility small, diffusion small and the "
+        "wall forces hold (the calibration cell's h_b): the overburden rate and the push "
+        "slopes refer to it.");
   const char* push_slope_help =
       "The push of a layer depends on the top layer's thickness: f_l + slope (h_b - h_ref), "
       "with the slope below h_ref where h_b < h_ref and the one above where h_b > h_ref (wall "

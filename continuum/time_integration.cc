@@ -49,7 +49,7 @@ void TimeParameters::declare(ParameterRegistry& r) {
 }
 
 std::vector<std::string> invariant_violations(const IntegrationReport& report, double final_energy,
-                                              double relative_tolerance) {
+                                              double relative_tolerance, bool energy_dissipates) {
   std::vector<std::string> broken;
   auto say = [&](const char* what, double value, const char* bound) {
     char line[160];
@@ -61,7 +61,7 @@ std::vector<std::string> invariant_violations(const IntegrationReport& report, d
       say(l == big_layer ? "big-layer volume error" : "small-layer volume error",
           report.max_volume_error[l], "1e-12 relative");
   if (!(report.min_thickness >= -1e-14)) say("min thickness", report.min_thickness, "-1e-14 d_s");
-  if (!(report.max_energy_rise <= relative_tolerance * std::abs(final_energy)))
+  if (energy_dissipates && !(report.max_energy_rise <= relative_tolerance * std::abs(final_energy)))
     say("energy rise between outputs", report.max_energy_rise, "rtol |E|");
   return broken;
 }

@@ -45,9 +45,12 @@ struct IntegrationReport {
 /// The invariants every run is checked against, one message per one broken (empty: all hold):
 /// each layer's volume to 1e-12 relative, min h >= -1e-14, and the integrated energy rising
 /// between outputs by at most what the time error allows: dE = sum mu M dh with
-/// |dh| <= rtol |h|, so rtol |E|.
+/// |dh| <= rtol |h|, so rtol |E|. The energy is checked only where it is the flow's Lyapunov
+/// function (`energy_dissipates`: false with pushes that depend on h_b, which have no
+/// potential).
 std::vector<std::string> invariant_violations(const IntegrationReport& report, double final_energy,
-                                              double relative_tolerance);
+                                              double relative_tolerance,
+                                              bool energy_dissipates = true);
 
 /// Called at t = 0 and every output interval with the current state.
 using Observer = std::function<void(double t, const Vector& h)>;

@@ -53,7 +53,8 @@ ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
     r.profile.pressure.push_back(closures.pressure_ratio() * hb);
   }
   for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
-  r.broken = continuum::invariant_violations(r.report, r.final_energy, c.time.relative_tolerance);
+  r.broken = continuum::invariant_violations(r.report, r.final_energy, c.time.relative_tolerance,
+                                             !model.closures().pushes_depend_on_thickness());
   r.seconds = wall_now() - t0;
   return r;
 }

@@ -113,6 +113,16 @@ double model_push(double c_b, double c_s, double m_b, double m_s, double chi, do
   }
 }
 
+/// chi of the model's matrix from the scene fit's theta = (c_b, m_bb, m_bs, c_s, m_sb, m_ss)
+/// at the cell's thicknesses: m_bs m_sb = chi^2 m_b m_s 4 h_b h_s / (h_b + h_s)^2, 0 when the
+/// cross terms differ in sign.
+double model_coupling(const std::vector<double>& t, double hb, double hs) {
+  const double product = t[2] * t[4];
+  if (!(product > 0) || !(t[1] > 0) || !(t[5] > 0)) return 0.0;
+  const double shape = (hb + hs) / (2 * std::sqrt(hb * hs));
+  return (t[2] > 0 ? 1 : -1) * std::sqrt(product / (t[1] * t[5])) * shape;
+}
+
 } // namespace
 
 FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& points,
@@ -152,6 +162,7 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   auto estimate = [&](const std::function<double(const std::vector<double>&)>& g) {
     return Estimate{g(theta), propagated_error(g, theta, cov), c.runs};
   };
+  c.fit_coefficients = theta, c.fit_covariance = cov;
   c.diagonal_push_big = estimate([](const std::vector<double>& t) { return t[0] / t[1]; });
   c.diagonal_push_small = estimate([](const std::vector<double>& t) { return t[3] / t[5]; });
   // M f = c with the measured M = [[m_bb, m_bs], [m_sb, m_ss]] (Cramer's rule).
@@ -191,11 +202,7 @@ FrequencyClosures fit_closures(double rpm, const std::vector<CalibrationPoint>& 
   c.big_thickness = hb, c.small_thickness = hs;
   const double r = std::min(c.pressure_factor.value * cell.density_ratio, 1.0);
   const double shape = (hb + hs) / (2 * std::sqrt(hb * hs));
-  auto chi_of = [shape](const std::vector<double>& t) {
-    const double product = t[2] * t[4];
-    if (!(product > 0) || !(t[1] > 0) || !(t[5] > 0)) return 0.0;
-    return (t[2] > 0 ? 1 : -1) * std::sqrt(product / (t[1] * t[5])) * shape;
-  };
+  auto chi_of = [hb, hs](const std::vector<double>& t) { return model_coupling(t, hb, hs); };
   // chi = sqrt(q) shape with q = m_bs m_sb / (m_bb m_ss): linear propagation through the
   // square root fails near q = 0 (zero error where the cross terms differ in sign, an infinite
   // one where one of them vanishes). So q, smooth in the coefficients, carries the error and
@@ -284,55 +291,52 @@ ThicknessCell fit_thickness_cell(const FrequencyClosures& c, const CellLayers& c
                                  const std::vector<PointMeasurement>& measured,
                                  double big_thickness, const std::string& name) {
   const std::string at = "calibration at " + std::to_string(c.rpm) + " rpm, " + name + ": ";
+  if (c.fit_coefficients.size() != 6 || c.fit_covariance.size() != 6)
+    throw std::invalid_argument(at + "the scene's fit is missing");
   const WeightedFit b = fit_small_force_line(points, measured, true, at);
   const WeightedFit s = fit_small_force_line(points, measured, false, at);
-  // theta = (c_b', a_b, c_s', m_s'): two independent fits, a block-diagonal covariance.
-  std::vector<double> theta = b.coefficients;
+  // theta = the scene's 6 coefficients, then the cell's (c_b', a_b, c_s', m_s'): independent
+  // fits, a block-diagonal covariance.
+  std::vector<double> theta = c.fit_coefficients;
+  theta.insert(theta.end(), b.coefficients.begin(), b.coefficients.end());
   theta.insert(theta.end(), s.coefficients.begin(), s.coefficients.end());
-  std::vector<std::vector<double>> cov(4, std::vector<double>(4, 0.0));
+  std::vector<std::vector<double>> cov(10, std::vector<double>(10, 0.0));
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) cov[i][j] = c.fit_covariance[i][j];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
-      cov[i][j] = b.covariance[i][j], cov[i + 2][j + 2] = s.covariance[i][j];
+      cov[6 + i][6 + j] = b.covariance[i][j], cov[8 + i][8 + j] = s.covariance[i][j];
   const int runs = static_cast<int>(points.size());
   auto estimate = [&](const std::function<double(const std::vector<double>&)>& g) {
-    return Estimate{g(theta), propagated_error(g, theta, cov), runs};
+    return Estimate{g(theta), propagated_error(g, theta, cov), c.runs + runs};
   };
   const double r = std::min(c.pressure_factor.value * cell.density_ratio, 1.0);
-  const double m_b = c.mobility_big.value, chi = c.mobility_coupling.value;
-  const double hb = big_thickness, hs = c.small_thickness;
-  auto push = [&](const std::vector<double>& t, int layer) {
-    return model_push(t[0], t[2], m_b, t[3], chi, r, hb, hs, layer);
+  const double hb = c.big_thickness, hs = c.small_thickness, hb2 = big_thickness;
+  auto push_there = [&](const std::vector<double>& t, int layer) {
+    return model_push(t[6], t[8], t[1], t[9], model_coupling(t, hb, hs), r, hb2, hs, layer);
+  };
+  auto push_here = [&](const std::vector<double>& t, int layer) {
+    return model_push(t[0], t[3], t[1], t[5], model_coupling(t, hb, hs), r, hb, hs, layer);
   };
   ThicknessCell cell_fit;
   cell_fit.big_thickness = big_thickness;
-  cell_fit.free_drift_big = {theta[0], std::sqrt(cov[0][0]), runs};
-  cell_fit.free_drift_small = {theta[2], std::sqrt(cov[2][2]), runs};
-  cell_fit.mobility_small = {theta[3], std::sqrt(cov[3][3]), runs};
+  cell_fit.free_drift_big = {theta[6], std::sqrt(cov[6][6]), runs};
+  cell_fit.free_drift_small = {theta[8], std::sqrt(cov[8][8]), runs};
+  cell_fit.mobility_small = {theta[9], std::sqrt(cov[9][9]), runs};
   // As for the overburden rate: only where the small layer's mobility stands above its noise
   // (two standard errors); below its fluidisation the push of a layer that hardly moves is
   // noise over noise.
   const Estimate& m_s = cell_fit.mobility_small;
-  if (!(m_s.value - 2 * m_s.error > 0)) return cell_fit;
-  cell_fit.wall_force_big = estimate([&](const std::vector<double>& t) { return push(t, 0); });
-  cell_fit.wall_force_small = estimate([&](const std::vector<double>& t) { return push(t, 1); });
+  if (!(m_s.value - 2 * m_s.error > 0) || !(std::abs(hb - hb2) > 0)) return cell_fit;
+  Estimate* push[2] = {&cell_fit.wall_force_big, &cell_fit.wall_force_small};
+  Estimate* slope[2] = {&cell_fit.slope_big, &cell_fit.slope_small};
+  for (int layer = 0; layer < 2; ++layer) {
+    *push[layer] = estimate([&](const std::vector<double>& t) { return push_there(t, layer); });
+    *slope[layer] = estimate([&](const std::vector<double>& t) {
+      return (push_here(t, layer) - push_there(t, layer)) / (hb - hb2);
+    });
+  }
   return cell_fit;
-}
-
-void fit_push_slopes(FrequencyClosures& c) {
-  auto slope = [&](const Estimate& scene, const Estimate& other, double h_other) {
-    const double dh = c.big_thickness - h_other;
-    if (!std::isfinite(h_other) || !(std::abs(dh) > 0)) return Estimate{NAN, NAN, 0};
-    return Estimate{(scene.value - other.value) / dh,
-                    std::sqrt(scene.error * scene.error + other.error * other.error) / std::abs(dh),
-                    scene.blocks + other.blocks};
-  };
-  const ThicknessCell &thin = c.thin_cell, &thick = c.thick_cell;
-  c.wall_force_big_slope_thin = slope(c.wall_force_big, thin.wall_force_big, thin.big_thickness);
-  c.wall_force_small_slope_thin =
-      slope(c.wall_force_small, thin.wall_force_small, thin.big_thickness);
-  c.wall_force_big_slope_thick = slope(c.wall_force_big, thick.wall_force_big, thick.big_thickness);
-  c.wall_force_small_slope_thick =
-      slope(c.wall_force_small, thick.wall_force_small, thick.big_thickness);
 }
 
 } // namespace ratchet

@@ -26,12 +26,14 @@ namespace ratchet {
 /// A cell of another big-grain fill (calibration/thin fill, overburden fill) whose runs force
 /// the small layer only: the free drifts there and the pushes that give them with the model's
 /// matrix at the cell's thicknesses, with m_s measured there and m_b, chi and r the scene's
-/// (a force on the small layer alone does not measure m_b' or m_sb').
+/// (a force on the small layer alone does not measure m_b' or m_sb'), and the pushes' slopes
+/// (f_l - f_l') / (h_b - h_b') against the scene's cell.
 struct ThicknessCell {
   double big_thickness = NAN;                ///< h_b' [d_s]; NaN: no such cell
   Estimate mobility_small;                   ///< m_s' [sqrt(d_s/g)]
   Estimate free_drift_big, free_drift_small; ///< c_b', c_s' [sqrt(g d_s)]
   Estimate wall_force_big, wall_force_small; ///< f_b', f_s' [g]
+  Estimate slope_big, slope_small;           ///< d f_l / d h_b between the cells [g/d_s]
 };
 
 struct FrequencyClosures {
@@ -72,11 +74,13 @@ struct FrequencyClosures {
   /// without coupling there (against diagonal_push_small: does the push change under the
   /// heap?).
   Estimate overburden_free_drift_small, overburden_diagonal_push_small;
-  /// The thin cell (calibration/thin fill) and the overburden cell as ThicknessCells, and the
-  /// pushes' slopes d f_l / d h_b from the scene's cell to each (NaN without it) [g/d_s].
+  /// The thin cell (calibration/thin fill) and the overburden cell as ThicknessCells (NaN
+  /// without them).
   ThicknessCell thin_cell, thick_cell;
-  Estimate wall_force_big_slope_thin, wall_force_big_slope_thick;
-  Estimate wall_force_small_slope_thin, wall_force_small_slope_thick;
+  /// The scene fit's coefficients (c_b, m_bb, m_bs, c_s, m_sb, m_ss) and their covariance, for
+  /// errors of quantities that combine them with another cell's.
+  std::vector<double> fit_coefficients;
+  std::vector<std::vector<double>> fit_covariance;
   int runs = 0;
   double window_cycles = 0; ///< averaging window of each run
   /// The closure with the largest relative error among those the table holds, and its error.
@@ -110,17 +114,13 @@ void fit_overburden(FrequencyClosures& c, const std::vector<CalibrationPoint>& p
 /// The ThicknessCell of a cell whose big layer is `big_thickness` thick, from its runs (small
 /// layer forced only) and the scene's closures `c` (fitted in `cell`): u_l = c_l' + a_l F_s by
 /// weighted least squares per layer, then f' = M'^-1 c' with M' the model's matrix at (h_b',
-/// h_s) with m_s' = a_s; errors by linear propagation of the two fits. The pushes are NaN
-/// (undetermined) unless m_s' exceeds twice its error. `name` labels messages. Throws
-/// std::invalid_argument without two force settings.
+/// h_s) with m_s' = a_s, and the slopes (f_l - f_l') / (h_b - h_b'); errors by linear
+/// propagation of the scene's and the cell's fits together (f' shares m_b and chi with f). The
+/// pushes and slopes are NaN (undetermined) unless m_s' exceeds twice its error. `name` labels
+/// messages. Throws std::invalid_argument without two force settings.
 ThicknessCell fit_thickness_cell(const FrequencyClosures& c, const CellLayers& cell,
                                  const std::vector<CalibrationPoint>& points,
                                  const std::vector<PointMeasurement>& measured,
                                  double big_thickness, const std::string& name);
-
-/// c's push slopes from c.thin_cell and c.thick_cell: (f_l - f_l') / (h_b - h_b'), errors of
-/// the two cells in quadrature (independent runs). NaN where a cell is missing or a push
-/// undetermined.
-void fit_push_slopes(FrequencyClosures& c);
 
 } // namespace ratchet

@@ -293,7 +293,6 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
       if (!points[thin].empty())
         f.closures.thin_cell = fit_thickness_cell(f.closures, cell_, points[thin], measured[thin],
                                                   thin_big_thickness_, "thin cell");
-      fit_push_slopes(f.closures);
       const bool capped = f.window >= calibration_.max_window_cycles - 1e-9;
       if (talk)
         std::printf("[calibrate] N = %g rpm, window %g cycles: m_b = %.4g +- %.2g, m_s = %.4g "

@@ -22,6 +22,22 @@ std::string number(double v) {
   return csv_number(v, 10);
 }
 
+/// The pushes' slopes in h_b: closures.csv's column, the cell and its estimate.
+struct PushSlope {
+  std::string column;
+  ThicknessCell FrequencyClosures::*cell;
+  Estimate ThicknessCell::*estimate;
+};
+const std::vector<PushSlope>& push_slopes() {
+  static const std::vector<PushSlope> slopes{
+      {"wall_force_big_slope_thin", &FrequencyClosures::thin_cell, &ThicknessCell::slope_big},
+      {"wall_force_small_slope_thin", &FrequencyClosures::thin_cell, &ThicknessCell::slope_small},
+      {"wall_force_big_slope_thick", &FrequencyClosures::thick_cell, &ThicknessCell::slope_big},
+      {"wall_force_small_slope_thick", &FrequencyClosures::thick_cell,
+       &ThicknessCell::slope_small}};
+  return slopes;
+}
+
 /// The columns of calibration.csv / calibration.h5 after `frequency`.
 struct Column {
   std::string name;
@@ -65,26 +81,25 @@ std::vector<Column> closure_columns() {
   estimate("overburden_diagonal_push_small", &FrequencyClosures::overburden_diagonal_push_small);
   c.push_back({"overburden_big_thickness",
                [](const FrequencyClosures& f) { return f.overburden_big_thickness; }});
-  auto cell = [&](const std::string& prefix, ThicknessCell FrequencyClosures::*t) {
-    auto part = [&](const std::string& name, Estimate ThicknessCell::*e) {
-      c.push_back({prefix + name, [t, e](const FrequencyClosures& f) { return (f.*t.*e).value; }});
-      c.push_back({prefix + name + "_error",
-                   [t, e](const FrequencyClosures& f) { return (f.*t.*e).error; }});
-    };
-    c.push_back({prefix + "big_thickness",
-                 [t](const FrequencyClosures& f) { return (f.*t).big_thickness; }});
-    part("mobility_small", &ThicknessCell::mobility_small);
-    part("free_drift_big", &ThicknessCell::free_drift_big);
-    part("free_drift_small", &ThicknessCell::free_drift_small);
-    part("wall_force_big", &ThicknessCell::wall_force_big);
-    part("wall_force_small", &ThicknessCell::wall_force_small);
+  // A ThicknessCell's estimate, as value and _error columns.
+  auto nested = [&](const std::string& name, ThicknessCell FrequencyClosures::*t,
+                    Estimate ThicknessCell::*e) {
+    c.push_back({name, [t, e](const FrequencyClosures& f) { return (f.*t.*e).value; }});
+    c.push_back({name + "_error", [t, e](const FrequencyClosures& f) { return (f.*t.*e).error; }});
   };
-  cell("thin_cell_", &FrequencyClosures::thin_cell);
-  cell("thick_cell_", &FrequencyClosures::thick_cell);
-  estimate("wall_force_big_slope_thin", &FrequencyClosures::wall_force_big_slope_thin);
-  estimate("wall_force_big_slope_thick", &FrequencyClosures::wall_force_big_slope_thick);
-  estimate("wall_force_small_slope_thin", &FrequencyClosures::wall_force_small_slope_thin);
-  estimate("wall_force_small_slope_thick", &FrequencyClosures::wall_force_small_slope_thick);
+  for (const auto& [prefix, t] : {std::pair{"thin_cell_", &FrequencyClosures::thin_cell},
+                                  std::pair{"thick_cell_", &FrequencyClosures::thick_cell}}) {
+    const std::string p = prefix;
+    c.push_back({p + "big_thickness",
+                 [t = t](const FrequencyClosures& f) { return (f.*t).big_thickness; }});
+    nested(p + "mobility_small", t, &ThicknessCell::mobility_small);
+    nested(p + "free_drift_big", t, &ThicknessCell::free_drift_big);
+    nested(p + "free_drift_small", t, &ThicknessCell::free_drift_small);
+    nested(p + "wall_force_big", t, &ThicknessCell::wall_force_big);
+    nested(p + "wall_force_small", t, &ThicknessCell::wall_force_small);
+  }
+  // The slopes under the names of closures.csv's columns (predict reads their errors here).
+  for (const auto& slope : push_slopes()) nested(slope.column, slope.cell, slope.estimate);
   c.push_back({"linearity_big", [](const FrequencyClosures& f) { return f.linearity_big; }});
   c.push_back({"linearity_small", [](const FrequencyClosures& f) { return f.linearity_small; }});
   c.push_back({"cell_big_thickness", [](const FrequencyClosures& f) { return f.big_thickness; }});
@@ -131,23 +146,14 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
                        [t](const auto& f) { return std::isfinite((f.*t).big_thickness); });
   };
   const bool with_thin = every(&FrequencyClosures::thin_cell);
-  const bool with_thick = every(&FrequencyClosures::thick_cell);
-  std::vector<std::pair<std::string, Estimate FrequencyClosures::*>> slopes;
-  if (with_thin)
-    slopes.insert(
-        slopes.end(),
-        {{"wall_force_big_slope_thin", &FrequencyClosures::wall_force_big_slope_thin},
-         {"wall_force_small_slope_thin", &FrequencyClosures::wall_force_small_slope_thin}});
-  if (with_thick)
-    slopes.insert(
-        slopes.end(),
-        {{"wall_force_big_slope_thick", &FrequencyClosures::wall_force_big_slope_thick},
-         {"wall_force_small_slope_thick", &FrequencyClosures::wall_force_small_slope_thick}});
+  std::vector<PushSlope> slopes;
+  for (const PushSlope& slope : push_slopes())
+    if (every(slope.cell)) slopes.push_back(slope);
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
        "diffusion_small,pressure_factor,mobility_coupling"
     << (with_k ? ",earth_pressure" : "") << (with_overburden ? ",small_overburden_rate" : "")
     << (with_overburden || with_thin ? ",overburden_reference_thickness" : "");
-  for (const auto& slope : slopes) s << "," << slope.first;
+  for (const auto& slope : slopes) s << "," << slope.column;
   s << "\n";
   for (const auto& f : r.closures) {
     std::vector<std::pair<const char*, const Estimate*>> closures = {
@@ -209,10 +215,10 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
       s << "," << number(rate);
     }
     if (with_overburden || with_thin) s << "," << number(f.big_thickness);
-    for (const auto& [name, member] : slopes) {
-      // Undetermined where a layer does not move in one of the cells (a singular matrix);
-      // there the push keeps its scene value.
-      double slope = (f.*member).value;
+    for (const auto& [name, cell, member] : slopes) {
+      // Undetermined where the small layer hardly moves in the other cell (m_s' within two
+      // errors of 0) or the matrix is singular; there the push keeps its scene value.
+      double slope = (f.*cell.*member).value;
       if (!std::isfinite(slope)) {
         warnings.push_back(name + " at " + number(f.rpm) +
                            " rpm is undetermined (a layer that does not move in the scene's "
@@ -313,6 +319,7 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
                       {"parameters", scene},
                       {"body_forces", list_text(c.body_forces)},
                       {"overburden_fill", number(c.overburden_fill)},
+                      {"thin_fill", number(c.thin_fill)},
                       {"run_keys", keys},
                       {"cache_directory", c.cache_directory},
                       {"wall_seconds", number(r.wall_seconds)}},
@@ -325,6 +332,7 @@ void write_calibration_report(OutputFolder& out, const CalibrationReport& r,
   j["frequencies"] = c.frequencies;
   j["body_forces"] = c.body_forces;
   j["overburden_fill"] = c.overburden_fill;
+  j["thin_fill"] = c.thin_fill;
   j["target_relative_error"] = c.target_relative_error;
   j["converged"] = r.converged_count();
   io::Json per = io::Json::array();

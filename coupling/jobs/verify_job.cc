@@ -451,10 +451,10 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   }
   std::printf("verification: N_opt = %.1f rpm (DEM, %d seed(s)) vs %.1f rpm (model) at %g cycles; "
               "rms(model - DEM) = %.3f, max |z| = %.1f, same direction at %d of %zu "
-              "frequencies; DEM %.0f s vs model %.2f s (x %.0f)\n",
+              "frequencies; DEM %.0f s vs model %.2f s + calibration %.0f s of runs (model "
+              "cost %.2f of the DEM's)\n",
               dem_best, seeds, nominal_.best_observed, cycles, rms, max_z, direction_agrees,
-              rpm.size(), dem_seconds, nominal_seconds_,
-              nominal_seconds_ > 0 ? dem_seconds / nominal_seconds_ : NAN);
+              rpm.size(), dem_seconds, nominal_seconds_, calibration_seconds, model_cost_fraction);
   std::printf("done in %s; output in %s (plot: cases/plot_verification.py %s)\n",
               clock_text(wall_now() - start).c_str(), out.path().c_str(), out.path().c_str());
   return Status::completed;

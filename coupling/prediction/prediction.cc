@@ -98,10 +98,13 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
     const auto k = static_cast<std::size_t>(it - all.columns.begin());
     for (std::size_t r = 0; r < table.rpm.size(); ++r) {
       double v = all.values[r][k];
-      // An undetermined overburden rate (a small layer that hardly moves in one of the
-      // cells) is tabulated as 0 and not resampled.
-      if (std::isnan(v) && table.columns[c] == "small_overburden_rate" && table.values[r][c] == 0)
-        v = 0;
+      // An undetermined overburden rate or push slope (a small layer that hardly moves in one
+      // of the cells) is tabulated as 0 and not resampled.
+      const std::string& name = table.columns[c];
+      const bool may_be_undetermined =
+          name == "small_overburden_rate" ||
+          (name.rfind("wall_force_", 0) == 0 && name.find("_slope_") != std::string::npos);
+      if (std::isnan(v) && may_be_undetermined && table.values[r][c] == 0) v = 0;
       if (!(v >= 0) || !std::isfinite(v))
         throw std::invalid_argument(what + ": " + table.columns[c] + "_error at " +
                                     std::to_string(table.rpm[r]) +

@@ -12,8 +12,8 @@
 inline void expect_invariants(const ratchet::continuum::IntegrationReport& report,
                               const ratchet::continuum::TwoLayerModel& model,
                               const ratchet::continuum::Vector& h, double rtol) {
-  for (const std::string& broken :
-       ratchet::continuum::invariant_violations(report, model.energy(h), rtol))
+  for (const std::string& broken : ratchet::continuum::invariant_violations(
+           report, model.energy(h), rtol, !model.closures().pushes_depend_on_thickness()))
     ADD_FAILURE() << "invariant broken: " << broken;
 }
 

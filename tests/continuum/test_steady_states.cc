@@ -24,6 +24,31 @@ ClosureValues closures(double f_big, double f_small, double r) {
   return c;
 }
 
+/// Relative L1 errors of layer l's steady state against `exact` on 40, 80 and 160 cells: the
+/// model with closures `c` on [0, L], started flat at (hb, hs), must reach the steady stop
+/// and keep the invariants on each.
+std::vector<double> steady_errors_by_resolution(const ClosureValues& c, double L, double hb,
+                                                double hs, Layer l,
+                                                const std::function<double(double)>& exact) {
+  const double V = (l == big_layer ? hb : hs) * L;
+  std::vector<double> errors;
+  for (unsigned int cells : {40u, 80u, 160u}) {
+    TwoLayerModel model(L, cells, c);
+    Vector h = model.make_state(hb, hs);
+    TimeParameters time;
+    time.end_time = 1e5, time.output_interval = 1e3, time.steady_tolerance = 1e-6;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    EXPECT_TRUE(report.steady) << cells << " cells";
+    expect_invariants(report, model, h, time.relative_tolerance);
+    const double error = l1_distance(model, h, l, exact) / V;
+    std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
+                report.steps, report.time);
+    errors.push_back(error);
+  }
+  return errors;
+}
+
 } // namespace
 
 // Coexistence zone of the KKT state: with heads a = f_s y + l_s, b = f_b y + l_b,
@@ -79,24 +104,9 @@ static void expect_second_order(const std::vector<double>& errors) {
 TEST(ContinuumSteadyState, SingleLayerConvergesToTheWedgeAtSecondOrder) {
   const double L = 20, f = 0.1, H0 = 0.5, V = H0 * L;
   const double yc = L - std::sqrt(2 * V / f);
-  std::vector<double> errors;
-  for (unsigned int cells : {40u, 80u, 160u}) {
-    TwoLayerModel model(L, cells, closures(0.0, f, 0.5));
-    Vector h = model.make_state(0.0, H0);
-    TimeParameters time;
-    time.end_time = 1e5, time.output_interval = 1e3, time.steady_tolerance = 1e-6;
-    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-    const auto report = integrate(model, h, time);
-    EXPECT_TRUE(report.steady) << cells << " cells";
-    expect_invariants(report, model, h, time.relative_tolerance);
-    const double error =
-        l1_distance(model, h, small_layer, [&](double y) { return std::max(0.0, f * (y - yc)); }) /
-        V;
-    std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
-                report.steps, report.time);
-    errors.push_back(error);
-  }
-  expect_second_order(errors);
+  expect_second_order(
+      steady_errors_by_resolution(closures(0.0, f, 0.5), L, 0.0, H0, small_layer,
+                                  [&](double y) { return std::max(0.0, f * (y - yc)); }));
 }
 
 // A push that grows with the layer's thickness, f(h) = f + s (h - h_ref) (wall force big slope
@@ -109,25 +119,10 @@ TEST(ContinuumSteadyState, ThicknessDependentPushGivesTheExponentialProfileAtSec
   const double shift = h_ref - f / s; // h = shift + A e^(s y)
   const double A = (V - shift * L) * s / (std::exp(s * L) - 1);
   ASSERT_GT(shift + A, h_ref); // the profile stays on the thick side of h_ref
-  std::vector<double> errors;
-  for (unsigned int cells : {40u, 80u, 160u}) {
-    ClosureValues c = closures(f, 0.0, 0.5);
-    c.wall_force_big_slope_thick = s, c.overburden_reference_thickness = h_ref;
-    TwoLayerModel model(L, cells, c);
-    Vector h = model.make_state(H0, 0.0);
-    TimeParameters time;
-    time.end_time = 1e5, time.output_interval = 1e3, time.steady_tolerance = 1e-6;
-    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
-    const auto report = integrate(model, h, time);
-    EXPECT_TRUE(report.steady) << cells << " cells";
-    expect_invariants(report, model, h, time.relative_tolerance);
-    const double error =
-        l1_distance(model, h, big_layer, [&](double y) { return shift + A * std::exp(s * y); }) / V;
-    std::printf("cells %u: relative L1 error %.3e, %ld steps to t = %.3g\n", cells, error,
-                report.steps, report.time);
-    errors.push_back(error);
-  }
-  expect_second_order(errors);
+  ClosureValues c = closures(f, 0.0, 0.5);
+  c.wall_force_big_slope_thick = s, c.overburden_reference_thickness = h_ref;
+  expect_second_order(steady_errors_by_resolution(
+      c, L, H0, 0.0, big_layer, [&](double y) { return shift + A * std::exp(s * y); }));
 }
 
 namespace {

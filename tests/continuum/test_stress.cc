@@ -130,6 +130,8 @@ TEST(ContinuumInvariants, EachBrokenBoundIsNamed) {
   EXPECT_NE(broken[0].find("small-layer volume"), std::string::npos);
   EXPECT_NE(broken[1].find("min thickness"), std::string::npos);
   EXPECT_NE(broken[2].find("energy"), std::string::npos);
+  // Pushes that depend on h_b have no potential: E need not fall, so it is not checked.
+  EXPECT_EQ(invariant_violations(report, -1.0, 1e-6, /*energy_dissipates*/ false).size(), 2u);
   report = IntegrationReport{};
   report.max_volume_error[big_layer] = NAN; // a NaN breaks the bound, it does not pass it
   EXPECT_EQ(invariant_violations(report, -1.0, 1e-6).size(), 1u);

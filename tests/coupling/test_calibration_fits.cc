@@ -264,8 +264,13 @@ TEST(CalibrationFit, RecoversTheOverburdenRateWithinItsError) {
 // round trip at h_b = 0.37 with known pushes f' = (0.03, 0.04) g, m_s' = 0.5, drifts u' = M'
 // (f' + F) with M' the model's matrix there (m_b, chi and r the scene's, as the fit assumes);
 // the scene at h_b = 0.73 with f = (0.06, 0.02). The fit must give f' back, and the slopes (f -
-// f') / dh, within their errors: the same tolerances as above, 4 sigma per fit and RMS z over
-// 200 fits in [0.8, 1.2]. A cell whose small layer does not move has no push: NaN, not a guess.
+// f') / dh, within their errors (which propagate the scene's fit and the cell's together).
+// The cell's fits have 1 degree of freedom, the scene's 6, and both errors are Birge-scaled by
+// sqrt(max(1, chi^2/dof)): that alone makes the RMS z sqrt(E[1/max(1, chi^2/dof)]) = 0.92 and
+// 0.94 (Monte Carlo), 0.88-0.91 measured over 4,000 fits. So: 4.5 sigma per fit (1 in 150,000
+// per check, 4,000 checks) and RMS z over 1,000 fits in [0.8, 1.05] (its sampling scatter is
+// about 0.9/sqrt(2,000) = 0.02). A cell whose small layer does not move has no push: NaN, not
+// a guess.
 TEST(CalibrationFit, RecoversThePushesOfAThinnerCellAndTheirSlopes) {
   const CellLayers cell{0.73, 0.73, 1.0};
   const double thin = 0.37;
@@ -284,39 +289,38 @@ TEST(CalibrationFit, RecoversThePushesOfAThinnerCellAndTheirSlopes) {
       thin_points(all.end() - 3, all.end());
   std::mt19937_64 rng(9);
   double z2[4] = {0, 0, 0, 0};
-  const int fits = 200;
+  const int fits = 1000;
   for (int r = 0; r < fits; ++r) {
     FrequencyClosures c =
         fit_closures(120, scene_points, synthetic(scene_points, m, f, 0.002, rng), cell, 0.05);
-    c.thin_cell =
-        fit_thickness_cell(c, cell, thin_points, synthetic(thin_points, m_thin, f_thin, 0.002, rng),
-                           thin, "thin cell");
-    fit_push_slopes(c);
-    ASSERT_EQ(c.thin_cell.big_thickness, thin);
-    const Estimate* got[4] = {&c.thin_cell.wall_force_big, &c.thin_cell.wall_force_small,
-                              &c.wall_force_big_slope_thin, &c.wall_force_small_slope_thin};
+    const ThicknessCell t = fit_thickness_cell(
+        c, cell, thin_points, synthetic(thin_points, m_thin, f_thin, 0.002, rng), thin, "thin");
+    ASSERT_EQ(t.big_thickness, thin);
+    const Estimate* got[4] = {&t.wall_force_big, &t.wall_force_small, &t.slope_big, &t.slope_small};
     const double truth[4] = {f_thin[0], f_thin[1], (f[0] - f_thin[0]) / (0.73 - thin),
                              (f[1] - f_thin[1]) / (0.73 - thin)};
     for (int k = 0; k < 4; ++k) {
       const double z = (got[k]->value - truth[k]) / got[k]->error;
-      ASSERT_LT(std::abs(z), 4) << "fit " << r << ", estimate " << k;
+      ASSERT_LT(std::abs(z), 4.5) << "fit " << r << ", estimate " << k;
       z2[k] += z * z;
     }
-    // No thick cell: its slopes are undetermined.
-    EXPECT_TRUE(std::isnan(c.wall_force_big_slope_thick.value));
   }
-  for (int k = 0; k < 2; ++k) { // the pushes; the slopes add the scene's (correlated) errors
+  for (int k = 0; k < 4; ++k) {
+    std::printf("estimate %d: RMS z %.3f over %d fits\n", k, std::sqrt(z2[k] / fits), fits);
     EXPECT_GT(std::sqrt(z2[k] / fits), 0.8) << "estimate " << k;
-    EXPECT_LT(std::sqrt(z2[k] / fits), 1.2) << "estimate " << k;
+    EXPECT_LT(std::sqrt(z2[k] / fits), 1.05) << "estimate " << k;
   }
-  // A small layer that does not move there: the matrix is singular, no push.
+  // A small layer that hardly moves there (m_s' = 0 within its noise): below the two-error
+  // gate, so no pushes and no slopes.
   FrequencyClosures c =
       fit_closures(120, scene_points, synthetic(scene_points, m, f, 1e-5, rng), cell, 0.05);
   const double stuck[2][2] = {{0.6, 0}, {0, 0}};
-  c.thin_cell = fit_thickness_cell(c, cell, thin_points,
-                                   synthetic(thin_points, stuck, f_thin, 1e-5, rng), thin, "thin");
-  fit_push_slopes(c);
-  EXPECT_TRUE(std::isnan(c.wall_force_small_slope_thin.value));
+  const ThicknessCell t = fit_thickness_cell(
+      c, cell, thin_points, synthetic(thin_points, stuck, f_thin, 1e-5, rng), thin, "thin");
+  EXPECT_TRUE(std::isnan(t.wall_force_small.value));
+  EXPECT_TRUE(std::isnan(t.slope_big.value));
+  EXPECT_TRUE(std::isnan(t.slope_small.value));
+  EXPECT_FALSE(std::isnan(t.free_drift_big.value)); // the drifts themselves are measured
 }
 
 } // namespace

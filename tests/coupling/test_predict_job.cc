@@ -103,29 +103,31 @@ TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero
 }
 
 // The overburden columns' errors: the reference thickness is exact (no _error column needed,
-// error 0), an undetermined rate (NaN in calibration.csv, 0 in the table) is not resampled,
-// and a NaN error beside a tabulated non-zero rate is an error, not a silent 0.
+// error 0), an undetermined rate or push slope (NaN in calibration.csv, 0 in the table) is not
+// resampled, and a NaN error beside a tabulated non-zero value is an error, not a silent 0.
 TEST(Prediction, OverburdenErrorsAreReadOrRejected) {
   const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_overburden_errors";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  ClosureRows t;
-  t.columns = {"mobility_small", "small_overburden_rate", "overburden_reference_thickness"};
-  t.rpm = {100, 110};
-  t.values = {{0.1, 0.0, 0.73}, {0.2, 1.3, 0.73}};
-  auto write = [&](const std::string& second_rate_error) {
-    std::ofstream(dir / "calibration.csv")
-        << "frequency,mobility_small,mobility_small_error,small_overburden_rate,"
-           "small_overburden_rate_error\n100,0.1,0.01,nan,nan\n110,0.2,0.01,1.3,"
-        << second_rate_error << "\n";
-    return (dir / "calibration.csv").string();
-  };
-  const ClosureRows e = read_closure_errors(write("0.2"), t);
-  EXPECT_EQ(e.values[0][1], 0.0); // undetermined: not resampled
-  EXPECT_EQ(e.values[1][1], 0.2);
-  EXPECT_EQ(e.values[0][2], 0.0); // the reference thickness: exact
-  EXPECT_EQ(e.values[1][2], 0.0);
-  EXPECT_THROW(read_closure_errors(write("nan"), t), std::invalid_argument);
+  for (const std::string rate :
+       {"small_overburden_rate", "wall_force_small_slope_thin", "wall_force_big_slope_thick"}) {
+    ClosureRows t;
+    t.columns = {"mobility_small", rate, "overburden_reference_thickness"};
+    t.rpm = {100, 110};
+    t.values = {{0.1, 0.0, 0.73}, {0.2, 1.3, 0.73}};
+    auto write = [&](const std::string& second_rate_error) {
+      std::ofstream(dir / "calibration.csv")
+          << "frequency,mobility_small,mobility_small_error," << rate << "," << rate
+          << "_error\n100,0.1,0.01,nan,nan\n110,0.2,0.01,1.3," << second_rate_error << "\n";
+      return (dir / "calibration.csv").string();
+    };
+    const ClosureRows e = read_closure_errors(write("0.2"), t);
+    EXPECT_EQ(e.values[0][1], 0.0) << rate; // undetermined: not resampled
+    EXPECT_EQ(e.values[1][1], 0.2) << rate;
+    EXPECT_EQ(e.values[0][2], 0.0) << rate; // the reference thickness: exact
+    EXPECT_EQ(e.values[1][2], 0.0) << rate;
+    EXPECT_THROW(read_closure_errors(write("nan"), t), std::invalid_argument) << rate;
+  }
 }
 
 int predict(const std::vector<std::string>& overrides, const fs::path& out) {
