@@ -12,7 +12,9 @@
 // dissipation is then checked (tests), not guaranteed edge by edge (docs/continuum.md). An
 // overburden rate beta makes the bottom layer's mobility m_s exp(-beta (h_b - h_ref)) on each
 // edge, its cross scale following as sqrt of it: the mobility matrix stays symmetric positive
-// semi-definite, so the flow stays a gradient flow of the same energy.
+// semi-definite, so the flow stays a gradient flow of the same energy. Pushes that depend on
+// h_b (the closures' push slopes) enter each edge's potential difference as a correction with
+// no potential: still conservative and positive, no longer a gradient flow.
 
 #include "continuum/closures.h"
 
