@@ -60,6 +60,11 @@ void CalibrationParameters::declare(ParameterRegistry& r) {
         "wall_force_big_slope_thin and wall_force_small_slope_thin (d f_l / d h_b below the "
         "scene's h_b), with the scene's m_b and chi (a force on the small layer does not "
         "measure them). Errors reported, not targeted. Allowed: 0, or (0, 0.9].");
+  r.add("cell window cycles", cell_window_cycles, "cycles", 0, 1000,
+        "Averaging window of the overburden and thin cells' runs, at least (each round's "
+        "window when that is longer); 0: the scene's window. Their closures (beta, the push "
+        "slopes) are reported, not targeted, so only this lengthens their runs. Allowed: 0, or "
+        "at least two blocks of block cycles.");
   r.add_text("cache directory", cache_directory,
              "Folder of the short runs, one subfolder per run named by a hash of its "
              "parameters: a rerun or a longer frequency list reuses (or extends) what is "
@@ -88,6 +93,10 @@ void CalibrationParameters::check() const {
     throw ParameterError("calibration/max window cycles = " + format_number(max_window_cycles) +
                          " is below calibration/window cycles = " + format_number(window_cycles) +
                          " (allowed: >= the window)");
+  if (cell_window_cycles != 0 && cell_window_cycles < 2 * block_cycles)
+    throw ParameterError("calibration/cell window cycles = " + format_number(cell_window_cycles) +
+                         " holds fewer than two blocks of calibration/block cycles = " +
+                         format_number(block_cycles) + " (allowed: 0, or >= 2 x block)");
   if (overburden_fill != 0 && overburden_fill < 1.1)
     throw ParameterError("calibration/overburden fill = " + format_number(overburden_fill) +
                          ": the overburden cell must hold more big grains than the scene's, "

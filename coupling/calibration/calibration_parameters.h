@@ -29,6 +29,9 @@ struct CalibrationParameters {
   /// Big-grain fill of a thinner cell (0: none): the pushes there against the scene's give
   /// how they change where the big layer thins.
   double thin_fill = 0.5;
+  /// Averaging window of the overburden and thin cells' runs, at least [cycles]; 0: the
+  /// scene's window (their closures are reported, not targeted, so nothing extends them).
+  double cell_window_cycles = 0;
   /// The cells of other fills that run: {overburden fill, thin fill}, 0 for one that does not.
   std::vector<double> other_fills() const { return {overburden_fill, thin_fill}; }
   std::string cache_directory = "ratchet-calibration-cache";

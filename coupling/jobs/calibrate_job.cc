@@ -184,6 +184,12 @@ void CalibrateJob::calibrate(const JobOptions& opt) {
   }
 }
 
+double CalibrateJob::cycles_of(const Frequency& f, const CalibrationPoint& p) const {
+  const double window =
+      p.overburden() ? std::max(f.window, calibration_.cell_window_cycles) : f.window;
+  return calibration_.transient_cycles + window;
+}
+
 void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
   const double start = wall_now();
   const int rank = ranks::rank(), size = ranks::size();
@@ -223,15 +229,16 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
     // The ETA counts only the cycles still to run: cached runs cost nothing.
     double cycles_left = 0;
     if (talk)
-      for (std::size_t k = rank; k < items.size(); k += size)
-        cycles_left += cycles_to_run(
-            point_overrides(scene_values_, calibration_, items[k].f->points[items[k].point],
-                            calibration_.transient_cycles + items[k].f->window),
-            calibration_.cache_directory, calibration_.transient_cycles + items[k].f->window);
+      for (std::size_t k = rank; k < items.size(); k += size) {
+        const CalibrationPoint& p = items[k].f->points[items[k].point];
+        const double cycles = cycles_of(*items[k].f, p);
+        cycles_left += cycles_to_run(point_overrides(scene_values_, calibration_, p, cycles),
+                                     calibration_.cache_directory, cycles);
+      }
     for (std::size_t k = rank; k < items.size(); k += size) {
       const Frequency& f = *items[k].f;
-      const double cycles = calibration_.transient_cycles + f.window;
-      CalibrationRun& r = runs[k] = run_point(f.points[items[k].point], cycles, false);
+      const CalibrationPoint& p = f.points[items[k].point];
+      CalibrationRun& r = runs[k] = run_point(p, cycles_of(f, p), false);
       ++done_here;
       cycles_left = std::max(0.0, cycles_left - r.cycles_run);
       seconds_running += r.seconds;
@@ -254,7 +261,8 @@ void CalibrateJob::calibrate_rounds(const JobOptions& opt) {
     for (std::size_t k = 0; k < items.size(); ++k) {
       if (static_cast<int>(k % size) == rank) continue;
       const Frequency& f = *items[k].f;
-      runs[k] = run_point(f.points[items[k].point], calibration_.transient_cycles + f.window, true);
+      const CalibrationPoint& p = f.points[items[k].point];
+      runs[k] = run_point(p, cycles_of(f, p), true);
       runs[k].source = shared[3 * k] == 1 ? "ran" : shared[3 * k] == 2 ? "extended" : "cached";
       runs[k].seconds = shared[3 * k + 1], runs[k].cycles_run = shared[3 * k + 2];
     }

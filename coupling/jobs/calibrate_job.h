@@ -42,6 +42,9 @@ private:
     bool done = false;
   };
   std::vector<Frequency> plan_;
+  /// Shaking cycles of point p's run in f's current round: the transient plus f's window, or
+  /// for the overburden and thin cells at least calibration/cell window cycles.
+  double cycles_of(const Frequency& f, const CalibrationPoint& p) const;
   /// What each run (by cache key) cost in this invocation, over all rounds.
   struct RunTotals {
     double seconds = 0, cycles_run = 0;

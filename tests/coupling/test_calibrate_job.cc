@@ -110,6 +110,32 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   const std::string c = testing::read_text(dir / "c" / "closures.csv"),
                     a = testing::read_text(dir / "a" / "closures.csv");
   EXPECT_NE(c.find(a.substr(a.find("\n105,"))), std::string::npos) << "the 105 rpm row changed";
+
+  // A window of their own for the overburden and thin cells: their 6 runs continue to 3
+  // cycles of averaging, the scene's 5 stay at the round's 2 and come from the cache.
+  auto longer = tiny_calibration(cache, "105");
+  longer.push_back("calibration/cell window cycles=3");
+  ASSERT_EQ(calibrate(longer, dir / "d"), 0);
+  s = io::read_json((dir / "d" / "summary.json").string());
+  EXPECT_EQ(s["runs"]["cached"].get<int>(), 5);
+  EXPECT_EQ(s["runs"]["extended"].get<int>(), 6);
+  std::istringstream runs(testing::read_text(dir / "d" / "runs.csv"));
+  std::string line;
+  std::getline(runs, header);
+  int cell_runs = 0;
+  while (std::getline(runs, line)) {
+    std::istringstream h(header), r(line);
+    std::string name, value;
+    double fill = 0, from = 0, to = 0;
+    while (std::getline(h, name, ',') && std::getline(r, value, ',')) {
+      if (name == "big_fill") fill = std::stod(value);
+      if (name == "from_cycle") from = std::stod(value);
+      if (name == "to_cycle") to = std::stod(value);
+    }
+    EXPECT_NEAR(to - from, fill == 1 ? 2.0 : 3.0, 1e-3) << line; // to a time step, as above
+    cell_runs += fill != 1;
+  }
+  EXPECT_EQ(cell_runs, 6);
 }
 
 TEST(CalibrationPoint, TheShortRunIsTheScenesPeriodicCellAtTheScenesFill) {
