@@ -103,21 +103,10 @@ double ClosureValues::small_overburden_factor(double h_big) const {
                              kOverburdenExponentLimit));
 }
 
-namespace {
-double thickness_push(double f, double slope_thin, double slope_thick, double h_big, double h_ref) {
-  const double dh = std::max(h_big, 0.0) - h_ref;
-  return f + (dh < 0 ? slope_thin : slope_thick) * dh;
-}
-} // namespace
-
-double ClosureValues::big_push(double h_big) const {
-  return thickness_push(wall_force_big, wall_force_big_slope_thin, wall_force_big_slope_thick,
-                        h_big, overburden_reference_thickness);
-}
-
-double ClosureValues::small_push(double h_big) const {
-  return thickness_push(wall_force_small, wall_force_small_slope_thin, wall_force_small_slope_thick,
-                        h_big, overburden_reference_thickness);
+std::array<double, 2> ClosureValues::push_slopes(double h_big) const {
+  if (std::max(h_big, 0.0) < overburden_reference_thickness)
+    return {{wall_force_big_slope_thin, wall_force_small_slope_thin}};
+  return {{wall_force_big_slope_thick, wall_force_small_slope_thick}};
 }
 
 bool ClosureValues::pushes_depend_on_thickness() const {

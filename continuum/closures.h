@@ -40,9 +40,9 @@ struct ClosureValues {
   double small_overburden_factor(double h_big) const;
   /// -beta (max(h_b, 0) - h_ref): ln of that factor before its clamp.
   double small_overburden_exponent(double h_big) const;
-  /// The pushes f_b(h_b), f_s(h_b) where the big layer is h_b thick (h_b < 0 taken as 0).
-  double big_push(double h_big) const;
-  double small_push(double h_big) const;
+  /// {d f_b / d h_b, d f_s / d h_b} where the big layer is h_b thick: the slopes of h_b's side
+  /// of h_ref (h_b < 0 taken as 0), so that f_l(h_b) = f_l + slope_l (max(h_b, 0) - h_ref).
+  std::array<double, 2> push_slopes(double h_big) const;
   bool pushes_depend_on_thickness() const;
   /// |ln factor| at most this, so that the factor and 1/sqrt of it stay finite.
   static constexpr double kOverburdenExponentLimit = 600;

@@ -149,6 +149,7 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
   }
   for (unsigned int i = 0; i < n; ++i) node_width_[i] = lumped_mass_[i] / width_weight[i];
   for (double a : lumped_mass_) area_ += a;
+  if (closures.pushes_depend_on_thickness()) push_.resize(edges_.size());
   // Jacobian pattern: every edge couples both nodes in both layers.
   dealii::DynamicSparsityPattern dsp(2 * n, 2 * n);
   for (unsigned int i = 0; i < 2 * n; ++i) dsp.add(i, i);
@@ -230,22 +231,25 @@ void TwoLayerModel::potentials(const Vector& h) const {
   // Once per node (each node has two edges), both layers (the coupling drives one by the other).
   for (Layer l : {big_layer, small_layer})
     for (unsigned int i = 0; i < nodes(); ++i) mu_[l][i] = potential(h, l, i);
+  // Once per edge, for both layers' fluxes.
+  if (c_.pushes_depend_on_thickness())
+    for (std::size_t k = 0; k < edges_.size(); ++k) push_[k] = push_correction(h, edges_[k]);
+}
+
+const TwoLayerModel::PushCorrection& TwoLayerModel::edge_push(const Edge& e) const {
+  static const PushCorrection none;
+  return push_.empty() ? none : push_[static_cast<std::size_t>(&e - edges_.data())];
 }
 
 TwoLayerModel::PushCorrection TwoLayerModel::push_correction(const Vector& h, const Edge& e) const {
-  if (!c_.pushes_depend_on_thickness()) return {};
   const double Hb = 0.5 * (h[index(big_layer, e.i)] + h[index(big_layer, e.j)]);
   const double dG = push_coordinate_[e.i] - push_coordinate_[e.j];
-  const bool thin = std::max(Hb, 0.0) < c_.overburden_reference_thickness;
+  const auto [big, small] = c_.push_slopes(Hb);
+  const double dh = std::max(Hb, 0.0) - c_.overburden_reference_thickness;
   PushCorrection pc;
-  pc.value[big_layer] = -(c_.big_push(Hb) - c_.wall_force_big) * dG;
-  pc.value[small_layer] = -(c_.small_push(Hb) - c_.wall_force_small) * dG;
-  if (Hb > 0) { // d/dh_b at either node: half the slope on H_b's side of h_ref
-    pc.dhb[big_layer] =
-        -0.5 * (thin ? c_.wall_force_big_slope_thin : c_.wall_force_big_slope_thick) * dG;
-    pc.dhb[small_layer] =
-        -0.5 * (thin ? c_.wall_force_small_slope_thin : c_.wall_force_small_slope_thick) * dG;
-  }
+  pc.value[big_layer] = -big * dh * dG, pc.value[small_layer] = -small * dh * dG;
+  if (Hb > 0) // d/dh_b at either node: half the slope
+    pc.dhb[big_layer] = -0.5 * big * dG, pc.dhb[small_layer] = -0.5 * small * dG;
   return pc;
 }
 
@@ -267,8 +271,7 @@ void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
     for (const Edge& e : edges_) {
       const Overburden ob = overburden(h, e); // once per edge: the flux and the cross scale
       const double m = l == small_layer ? m0 * ob.factor : m0;
-      const double xi =
-          driving_difference(l, e, cross_coupling(h, l, e, ob).g, push_correction(h, e));
+      const double xi = driving_difference(l, e, cross_coupling(h, l, e, ob).g, edge_push(e));
       const UpwindWeights u = upwind(xi, upwind_width_);
       const double flux = m * e.k * (u.i * h[index(l, e.i)] - u.j * h[index(l, e.j)]);
       dhdt[index(l, e.i)] -= flux / lumped_mass_[e.i];
@@ -305,7 +308,7 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
       const Overburden ob = overburden(h, e);
       const CrossCoupling g = cross_coupling(h, l, e, ob);
-      const PushCorrection pc = push_correction(h, e);
+      const PushCorrection& pc = edge_push(e);
       const UpwindWeights u = upwind(driving_difference(l, e, g.g, pc), upwind_width_);
       const double up = u.di * hi - u.dj * hj; // dF/dxi / (m k): the upwind thickness
       // The overburden scales the bottom layer's own mobility only.

@@ -150,7 +150,10 @@ private:
     std::array<double, 2> value{{0, 0}}, dhb{{0, 0}}; ///< by Layer
   };
   PushCorrection push_correction(const Vector& h, const Edge& e) const;
-  void potentials(const Vector& h) const; ///< both layers' mu at the nodes, into mu_
+  /// Both layers' mu at the nodes, into mu_, and each edge's push correction, into push_.
+  void potentials(const Vector& h) const;
+  /// Edge e's push correction from the last potentials() (none without push slopes).
+  const PushCorrection& edge_push(const Edge& e) const;
   /// Layer l's potential difference on edge e (with its push correction from `pc`).
   double potential_difference(Layer l, const Edge& e, const PushCorrection& pc) const;
   /// xi = dmu_l + coupling dmu_o on edge e, from mu_.
@@ -173,6 +176,8 @@ private:
   double area_ = 0;                     ///< sum of the lumped masses: int W dy
   std::vector<Edge> edges_;
   mutable std::array<std::vector<double>, 2> mu_; ///< scratch: each layer's potential at the nodes
+  /// scratch: each edge's push correction (empty without push slopes)
+  mutable std::vector<PushCorrection> push_;
   /// a_l of cross_coupling: 2 chi sqrt(m_s/(r m_b)) for the top layer, 2 chi sqrt(r m_b/m_s) for
   /// the bottom one; 0 without coupling or with an immobile layer.
   std::array<double, 2> cross_scale_{{0, 0}};
