@@ -90,6 +90,12 @@ void ContinuumCase::prepare(const std::string& case_dir) {
   if (grains.small_count + grains.big_count == 0)
     throw ParameterError("grains/small count + grains/big count = 0: nothing to segregate "
                          "(allowed: at least one grain)");
+  // The optimum's parabola and the plots read the sweep in order of N.
+  for (std::size_t k = 1; k < sweep.frequencies.size(); ++k)
+    if (sweep.frequencies[k] <= sweep.frequencies[k - 1])
+      throw ParameterError("sweep/frequencies = " + format_number(sweep.frequencies[k - 1]) + ", " +
+                           format_number(sweep.frequencies[k]) +
+                           ": the frequencies must increase strictly");
   for (double n : frequencies())
     if (n <= 0)
       throw ParameterError("shaking/frequency = " + format_number(n) +

@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <vector>
 
 namespace ratchet {
 
@@ -39,6 +41,39 @@ std::map<std::string, std::string> PredictJob::calibration_parameters(const std:
   return values;
 }
 
+namespace {
+
+// Whether two parameter values say the same: entry by entry of a comma list, as numbers where
+// both parse as numbers ("14" and "14.0" are one width), else as trimmed text.
+bool same_value(const std::string& a, const std::string& b) {
+  auto entries = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream s(text);
+    for (std::string e; std::getline(s, e, ',');) {
+      const auto first = e.find_first_not_of(" \t"), last = e.find_last_not_of(" \t");
+      out.push_back(first == std::string::npos ? "" : e.substr(first, last - first + 1));
+    }
+    return out;
+  };
+  auto number = [](const std::string& e, double& v) {
+    if (e.empty()) return false;
+    char* end = nullptr;
+    v = std::strtod(e.c_str(), &end);
+    return end == e.c_str() + e.size();
+  };
+  const auto x = entries(a), y = entries(b);
+  if (x.size() != y.size()) return false;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    double u = 0, v = 0;
+    const bool numeric = number(x[k], u) && number(y[k], v);
+    if (numeric ? std::abs(u - v) > 1e-12 * std::max(std::abs(u), std::abs(v)) : x[k] != y[k])
+      return false;
+  }
+  return true;
+}
+
+} // namespace
+
 void PredictJob::check_scene(const std::string& path) const {
   const auto mine = definition_values(definition());
   std::string differences;
@@ -48,7 +83,7 @@ void PredictJob::check_scene(const std::string& path) const {
                                  name == "shaking/amplitude" ||
                                  name == "shaking/small grain diameter";
     const auto it = mine.find(name);
-    if (scene_parameter && it != mine.end() && it->second != value && shown++ < 3)
+    if (scene_parameter && it != mine.end() && !same_value(it->second, value) && shown++ < 3)
       differences += (differences.empty() ? "" : "; ") + name + " is " + it->second + " here, " +
                      value + " in the calibration";
   }

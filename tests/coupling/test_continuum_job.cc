@@ -62,6 +62,8 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
                      {"/no/table.csv"});
   expect_clear_error(run({"model/cells per section=0"}, "cells"), {"model/cells per section", "0"});
   expect_clear_error(run({"sweep/frequencies=90, x"}, "sweep"), {"sweep/frequencies", "x"});
+  expect_clear_error(run({"sweep/frequencies=100, 90"}, "unsorted"),
+                     {"sweep/frequencies", "100, 90", "increase strictly"});
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
   // 100000 cells x 2 sections (the default experiment) x 2^4 = 3.2 million > 2 million.
   expect_clear_error(run({"model/cells per section=100000", "model/refinements=4"}, "huge"),

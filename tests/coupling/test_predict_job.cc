@@ -185,6 +185,8 @@ TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
       << "subsection channel\n  set taper angle = 45\nend\n";
   EXPECT_EQ(with({}), 2);
   EXPECT_EQ(with({"channel/taper angle=45"}), 0);
+  EXPECT_EQ(with({"channel/taper angle=45.0"}), 0); // the same number, spelled otherwise
+  EXPECT_EQ(with({"channel/taper angle=45.001"}), 2);
 }
 
 } // namespace
