@@ -444,17 +444,27 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     }
     md << "\nCosts: full DEM " << number(dem_seconds)
        << " s (all runs, wall time on their threads), model " << number(nominal_seconds_)
-       << " s for the nominal sweep, calibration " << number(calibration_seconds)
-       << " s of runs. Same sign of sigma_s at " << direction_agrees << " of " << rpm.size()
+       << " s for the nominal sweep, "
+       << (std::isfinite(calibration_seconds)
+               ? "calibration " + number(calibration_seconds) + " s of runs"
+               : std::string("calibration cost unknown (no summary.json beside the table)"))
+       << ". Same sign of sigma_s at " << direction_agrees << " of " << rpm.size()
        << " frequencies.\n";
     out.write("report.md", md.str());
   }
+  // A table without its calibration's summary.json has no recorded cost to add.
+  char cost[160];
+  if (std::isfinite(model_cost_fraction))
+    std::snprintf(cost, sizeof cost, " + calibration %.0f s of runs (model cost %.2f of the DEM's)",
+                  calibration_seconds, model_cost_fraction);
+  else
+    std::snprintf(cost, sizeof cost,
+                  " (calibration cost unknown: no summary.json beside the table)");
   std::printf("verification: N_opt = %.1f rpm (DEM, %d seed(s)) vs %.1f rpm (model) at %g cycles; "
               "rms(model - DEM) = %.3f, max |z| = %.1f, same direction at %d of %zu "
-              "frequencies; DEM %.0f s vs model %.2f s + calibration %.0f s of runs (model "
-              "cost %.2f of the DEM's)\n",
+              "frequencies; DEM %.0f s vs model %.2f s%s\n",
               dem_best, seeds, nominal_.best_observed, cycles, rms, max_z, direction_agrees,
-              rpm.size(), dem_seconds, nominal_seconds_, calibration_seconds, model_cost_fraction);
+              rpm.size(), dem_seconds, nominal_seconds_, cost);
   std::printf("done in %s; output in %s (plot: cases/plot_verification.py %s)\n",
               clock_text(wall_now() - start).c_str(), out.path().c_str(), out.path().c_str());
   return Status::completed;
