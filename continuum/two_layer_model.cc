@@ -212,14 +212,16 @@ double TwoLayerModel::entropy_weight(Layer l) const {
   return m > 0 ? D / m : 0.0;
 }
 
+double TwoLayerModel::remixing_potential(const Vector& h, Layer l, unsigned int i) const {
+  const double ew = entropy_weight(l);
+  return ew > 0 ? ew * std::log(std::max(h[index(l, i)], 0.0) + kLogFloor) : 0;
+}
+
 double TwoLayerModel::potential(const Vector& h, Layer l, unsigned int i) const {
   const double Kg = c_.earth_pressure; // g = 1
   const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)];
   const double head = l == big_layer ? hb + hs : hs + c_.pressure_ratio() * hb;
-  const double own = l == big_layer ? hb : hs;
-  const double ew = entropy_weight(l);
-  return Kg * head - force(l) * push_coordinate_[i] +
-         (ew > 0 ? ew * std::log(std::max(own, 0.0) + kLogFloor) : 0);
+  return Kg * head - force(l) * push_coordinate_[i] + remixing_potential(h, l, i);
 }
 
 double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) const {
@@ -231,6 +233,11 @@ void TwoLayerModel::potentials(const Vector& h) const {
   // Once per node (each node has two edges), both layers (the coupling drives one by the other).
   for (Layer l : {big_layer, small_layer})
     for (unsigned int i = 0; i < nodes(); ++i) mu_[l][i] = potential(h, l, i);
+  if (!remixing_through_coupling_)
+    for (Layer l : {big_layer, small_layer}) {
+      remixing_[l].resize(nodes());
+      for (unsigned int i = 0; i < nodes(); ++i) remixing_[l][i] = remixing_potential(h, l, i);
+    }
   // Once per edge, for both layers' fluxes.
   if (c_.pushes_depend_on_thickness())
     for (std::size_t k = 0; k < edges_.size(); ++k) push_[k] = push_correction(h, edges_[k]);
@@ -257,9 +264,18 @@ double TwoLayerModel::potential_difference(Layer l, const Edge& e, const PushCor
   return mu_[l][e.i] - mu_[l][e.j] + pc.value[l];
 }
 
+double TwoLayerModel::coupled_difference(Layer l, const Edge& e, const PushCorrection& pc) const {
+  const double d = potential_difference(l, e, pc);
+  return remixing_through_coupling_ ? d : d - (remixing_[l][e.i] - remixing_[l][e.j]);
+}
+
+double TwoLayerModel::coupled_slope(const Vector& h, Layer l, unsigned int i) const {
+  return remixing_through_coupling_ ? potential_slope(h, l, i) : c_.earth_pressure;
+}
+
 double TwoLayerModel::driving_difference(Layer l, const Edge& e, double coupling,
                                          const PushCorrection& pc) const {
-  return potential_difference(l, e, pc) + coupling * potential_difference(other(l), e, pc);
+  return potential_difference(l, e, pc) + coupling * coupled_difference(other(l), e, pc);
 }
 
 void TwoLayerModel::rhs(const Vector& h, Vector& dhdt) const {
@@ -314,10 +330,9 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       // The overburden scales the bottom layer's own mobility only.
       const double a = m0 * (l == small_layer ? ob.factor : 1.0) * e.k;
       // d xi / du for u = h_l,i  h_l,j  h_o,i  h_o,j, xi = dmu_l + g dmu_o.
-      const double dmu_o = potential_difference(o, e, pc);
+      const double dmu_o = coupled_difference(o, e, pc);
       double d_own[4] = {potential_slope(h, l, e.i), -potential_slope(h, l, e.j), cross, -cross};
-      double d_oth[4] = {cross_o, -cross_o, potential_slope(h, o, e.i),
-                         -potential_slope(h, o, e.j)};
+      double d_oth[4] = {cross_o, -cross_o, coupled_slope(h, o, e.i), -coupled_slope(h, o, e.j)};
       const int hb_col = l == big_layer ? 0 : 2; // the pushes depend on h_b (cols or cols + 1)
       d_own[hb_col] += pc.dhb[l], d_own[hb_col + 1] += pc.dhb[l];
       d_oth[hb_col] += pc.dhb[o], d_oth[hb_col + 1] += pc.dhb[o];

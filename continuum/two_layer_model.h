@@ -94,6 +94,20 @@ public:
   const dealii::SparseMatrix<double>& jacobian() const { return jacobian_; }
   const dealii::SparsityPattern& sparsity() const { return sparsity_; }
 
+  /// Whether the coupling carries the other layer's remixing term (the default): each layer
+  /// is driven by g times the other's whole potential difference, the gradient flow of E. Off:
+  /// only by the other's mechanical part (pressure head and push), so that each layer's
+  /// remixing flux is its own -D_l dh_l/dy, as the calibration measures D_l (each species'
+  /// own mean-square displacement); no longer a gradient flow.
+  void set_remixing_through_coupling(bool on) { remixing_through_coupling_ = on; }
+  bool remixing_through_coupling() const { return remixing_through_coupling_; }
+  /// Whether the flow is the gradient flow of energy(): pushes independent of h_b and the
+  /// remixing through the coupling (or no coupling).
+  bool is_gradient_flow() const {
+    const bool coupled = cross_scale_[0] != 0 || cross_scale_[1] != 0;
+    return !c_.pushes_depend_on_thickness() && (remixing_through_coupling_ || !coupled);
+  }
+
   double volume(const Vector& h, Layer l) const; ///< int W h_l dy
   double centroid(const Vector& h, Layer l) const;
   /// sigma_s = 2 (y_b^c - y_s^c) / L, the DEM's definition.
@@ -156,12 +170,18 @@ private:
   const PushCorrection& edge_push(const Edge& e) const;
   /// Layer l's potential difference on edge e (with its push correction from `pc`).
   double potential_difference(Layer l, const Edge& e, const PushCorrection& pc) const;
-  /// xi = dmu_l + coupling dmu_o on edge e, from mu_.
+  /// The part of layer l's potential difference on edge e that drives the other layer through
+  /// the coupling: all of it, or without its remixing term (set_remixing_through_coupling).
+  double coupled_difference(Layer l, const Edge& e, const PushCorrection& pc) const;
+  /// d/dh_l at a node of that part of mu_l.
+  double coupled_slope(const Vector& h, Layer l, unsigned int node) const;
+  /// xi = dmu_l + coupling dmu_o on edge e, from mu_ (dmu_o its coupled_difference).
   double driving_difference(Layer l, const Edge& e, double coupling,
                             const PushCorrection& pc) const;
   static Layer other(Layer l) { return l == big_layer ? small_layer : big_layer; }
   double potential(const Vector& h, Layer l, unsigned int node) const;
-  double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l
+  double remixing_potential(const Vector& h, Layer l, unsigned int node) const; ///< its ln h part
+  double potential_slope(const Vector& h, Layer l, unsigned int node) const;    ///< d mu / d h_l
   double entropy_weight(Layer l) const; ///< D_l / m_l (0 for an immobile layer)
   double mobility(Layer l) const;
   double force(Layer l) const;
@@ -176,6 +196,10 @@ private:
   double area_ = 0;                     ///< sum of the lumped masses: int W dy
   std::vector<Edge> edges_;
   mutable std::array<std::vector<double>, 2> mu_; ///< scratch: each layer's potential at the nodes
+  /// scratch: each layer's remixing term (D_l/m_l) ln h_l at the nodes, filled only when the
+  /// coupling does not carry it
+  mutable std::array<std::vector<double>, 2> remixing_;
+  bool remixing_through_coupling_ = true;
   /// scratch: each edge's push correction (empty without push slopes)
   mutable std::vector<PushCorrection> push_;
   /// a_l of cross_coupling: 2 chi sqrt(m_s/(r m_b)) for the top layer, 2 chi sqrt(r m_b/m_s) for

@@ -19,6 +19,8 @@ struct ContinuumModelParameters {
   int cells_per_section = 10;           ///< the benchmark's choice (docs/continuum.md)
   int refinements = 0;                  ///< global refinements: each halves every cell
   std::string initial_layers = "flat";  ///< flat | left half | jump
+  /// through the coupling | own layer only (TwoLayerModel::set_remixing_through_coupling)
+  std::string remixing = "through the coupling";
   void declare(ParameterRegistry& r);
   /// Cells of the whole mesh: cells per section x sections x 2^refinements.
   long cells(int sections) const {

@@ -25,6 +25,7 @@ ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
   dealii::MultithreadInfo::set_thread_limit(1);
   const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
   continuum::TwoLayerModel model(c.profile(), c.cells(), closures);
+  model.set_remixing_through_coupling(c.model.remixing == "through the coupling");
   continuum::Vector h = initial_layers(model, c.experiment, c.model.initial_layers);
   dem::ShakingParameters shaking = c.experiment.shaking;
   shaking.frequency_rpm = rpm;
@@ -54,7 +55,7 @@ ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
   }
   for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
   r.broken = continuum::invariant_violations(r.report, r.final_energy, c.time.relative_tolerance,
-                                             !model.closures().pushes_depend_on_thickness());
+                                             model.is_gradient_flow());
   r.seconds = wall_now() - t0;
   return r;
 }

@@ -8,6 +8,7 @@
 #include "coupling/continuum_run.h"
 #include "coupling/io/hdf5_output.h"
 #include "coupling/io/json.h"
+#include "dem/channel_geometry.h"
 
 #include <cmath>
 #include <cstdio>
@@ -106,7 +107,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   ranks::barrier();
   std::vector<FullRun> runs;
   for (double n : frequencies())
-    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0, {}});
+    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0, {}, {}});
   if (talk)
     std::printf("Ratchet verify: %zu frequencies x %d seed(s) of full DEM on %d rank(s), %g "
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
@@ -264,12 +265,25 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   const double cycles = prediction().observation_cycles;
   const std::vector<double>& rpm = frequencies();
   const int seeds = verification_.seeds;
-  const std::vector<FullRun> runs = run_dem(opt);
+  std::vector<FullRun> runs = run_dem(opt);
   int ran = 0;
   for (const auto& r : runs) ran += r.run.source != "cached";
 
   std::vector<double> rms_big, rms_small;
   const std::string profiles = profiles_csv(runs, rms_big, rms_small);
+  // The separation between and within sections: DEM's from each run's final checkpoint (a
+  // cached longer run has none at the observation time), the model's from its profile.
+  for (auto& r : runs) {
+    Experiment e = continuum_case().experiment;
+    e.shaking.frequency_rpm = r.rpm;
+    try {
+      r.split = final_separation_split((r.run.dir / "checkpoint.bin").string(), e, cycles);
+    } catch (const std::runtime_error&) {
+      // profiles_csv has said so already
+    }
+  }
+  const double section_length =
+      dem::ChannelGeometry(continuum_case().experiment.channel).section_length();
 
   // Per frequency: the seeds' statistics beside the model's value and its resampled band,
   // then the centroids and the profiles' differences.
@@ -279,15 +293,20 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
          "dem_small_centroid_error,model_small_centroid,dem_big_centroid,dem_big_centroid_error,"
          "model_big_centroid,profile_rms_big,profile_rms_small,dem_pressure_gradient,"
          "dem_pressure_gradient_error,model_pressure_gradient,dem_kappa,dem_kappa_error,"
-         "model_kappa\n";
+         "model_kappa,dem_between_sections,dem_between_sections_error,dem_within_sections,"
+         "dem_within_sections_error,model_between_sections,model_within_sections\n";
   std::vector<double> dem_mean, differences;
   double max_z = 0;
   int compared = 0; ///< frequencies with a z (a scatter to compare within)
   int direction_agrees = 0;
   for (std::size_t i = 0; i < rpm.size(); ++i) {
-    std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa;
+    std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa, between, within;
     for (const auto& r : runs)
       if (r.rpm == rpm[i]) {
+        if (std::isfinite(r.split.between)) {
+          between.push_back(r.split.between);
+          within.push_back(r.split.within);
+        }
         sigma.push_back(r.sigma);
         small_centroid.push_back(r.small_centroid);
         big_centroid.push_back(r.big_centroid);
@@ -297,7 +316,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     const SeedStatistics s = seed_statistics(sigma);
     const SeedStatistics pg = seed_statistics(gradient), pk = seed_statistics(kappa);
     const SeedStatistics ys = seed_statistics(small_centroid), yb = seed_statistics(big_centroid);
+    const SeedStatistics sb = seed_statistics(between), sw = seed_statistics(within);
     const LayerProfile& profile = nominal_.points[i].observed_profile;
+    const SeparationSplit model_split = profile_separation_split(profile, section_length);
     const double model = nominal_.points[i].sigma_observed;
     std::vector<double> band;
     for (const auto& c : resampled_) band.push_back(c.points[i].sigma_observed);
@@ -324,7 +345,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
         << number(rms_big[i]) << "," << number(rms_small[i]) << "," << number(pg.mean) << ","
         << number(pg.error) << "," << number(nominal_.points[i].pressure_gradient_observed) << ","
         << number(pk.mean) << "," << number(pk.error) << ","
-        << number(nominal_.points[i].kappa_observed) << "\n";
+        << number(nominal_.points[i].kappa_observed) << "," << number(sb.mean) << ","
+        << number(sb.error) << "," << number(sw.mean) << "," << number(sw.error) << ","
+        << number(model_split.between) << "," << number(model_split.within) << "\n";
   }
   runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key,pressure_gradient,kappa\n";
   double dem_seconds = 0;
@@ -432,6 +455,17 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     for (const auto& c : table)
       md << "| " << c[0] << " | " << c[10] << " +- " << c[11] << " | " << c[12] << " | " << c[13]
          << " +- " << c[14] << " | " << c[15] << " | " << c[17] << " | " << c[16] << " |\n";
+    md << "\nThe separation y_b^c - y_s^c [d_s] between the sections (each section's volume of "
+          "a species at its centre) and within them (the offsets from the centres; sections of "
+          "L_s = "
+       << number(section_length)
+       << " d_s from y = 0; DEM: the final checkpoints, the seeds' mean; model: its profile). A "
+          "homogenised model has no structure within a section:\n\n"
+          "| N [rpm] | between, DEM | between, model | within, DEM | within, model |\n"
+          "|---|---|---|---|---|\n";
+    for (const auto& c : table)
+      md << "| " << c[0] << " | " << c[24] << " +- " << c[25] << " | " << c[28] << " | " << c[26]
+         << " +- " << c[27] << " | " << c[29] << " |\n";
     if (verification_.pressure) {
       md << "\nInterfacial pressure gradient P' [rho_s g] and kappa = rho_s A omega^2 / P' (DEM: "
             "the seeds' mean of each run's over the last "

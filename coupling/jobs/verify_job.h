@@ -33,6 +33,7 @@ private:
     double sigma = 0;                            ///< sigma_s at the observation time
     double small_centroid = 0, big_centroid = 0; ///< y_s^c, y_b^c there
     PressureMeasure pressure;                    ///< P', kappa there (verification/pressure)
+    SeparationSplit split; ///< of its final checkpoint; NaN when that lies elsewhere
   };
   /// The full runs, dealt round-robin to the MPI ranks; every rank returns all of them (the
   /// others' read from the cache). Progress lines on rank 0.

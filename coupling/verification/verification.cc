@@ -94,10 +94,11 @@ PressureMeasure final_pressure(const dem::TimeSeries& series, double end_cycle, 
   return p;
 }
 
-dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const Experiment& e,
-                                      const std::vector<double>& y, double kernel_width,
-                                      double end_cycle) {
-  const dem::Checkpoint c = dem::read_checkpoint(checkpoint_path);
+namespace {
+// The checkpoint a finished run leaves, checked to lie at its end.
+dem::Checkpoint final_checkpoint(const std::string& checkpoint_path, const Experiment& e,
+                                 double end_cycle) {
+  dem::Checkpoint c = dem::read_checkpoint(checkpoint_path);
   // Compared in steps, as the run counts them (the final checkpoint lies within half a step
   // of the run's end).
   const double omega = e.shaking.omega();
@@ -106,6 +107,14 @@ dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const 
     throw std::runtime_error("checkpoint " + checkpoint_path + " lies at cycle " +
                              number(c.run.shaking_step * c.dt * omega / (2 * units::pi)) +
                              ", not at the run's end, cycle " + number(end_cycle));
+  return c;
+}
+} // namespace
+
+dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const Experiment& e,
+                                      const std::vector<double>& y, double kernel_width,
+                                      double end_cycle) {
+  const dem::Checkpoint c = final_checkpoint(checkpoint_path, e, end_cycle);
   const dem::ChannelGeometry geometry(e.channel);
   try {
     return dem::measure_layer_profile(c.grains, e.grains, geometry, y, kernel_width);
@@ -127,6 +136,76 @@ double profile_centroid(const std::vector<double>& y, const std::vector<double>&
     moment += 0.5 * (a * y[k - 1] + b * y[k]) * dy;
   }
   return volume > 0 ? moment / volume : std::numeric_limits<double>::quiet_NaN();
+}
+
+SeparationSplit separation_split(const std::vector<double>& y_big,
+                                 const std::vector<double>& volume_big,
+                                 const std::vector<double>& y_small,
+                                 const std::vector<double>& volume_small, double section_length) {
+  // Per species: the volume-weighted mean of the section centres and of the offsets from them.
+  auto parts = [&](const std::vector<double>& y, const std::vector<double>& v, double& centre,
+                   double& offset) {
+    double volume = 0;
+    centre = offset = 0;
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      const double c = (std::floor(y[k] / section_length) + 0.5) * section_length;
+      volume += v[k], centre += v[k] * c, offset += v[k] * (y[k] - c);
+    }
+    if (!(volume > 0)) return false;
+    centre /= volume, offset /= volume;
+    return true;
+  };
+  SeparationSplit s;
+  double cb, ob, cs, os;
+  if (section_length > 0 && parts(y_big, volume_big, cb, ob) &&
+      parts(y_small, volume_small, cs, os))
+    s.between = cb - cs, s.within = ob - os;
+  return s;
+}
+
+SeparationSplit profile_separation_split(const LayerProfile& profile, double section_length) {
+  // Each piece between nodes and section boundaries as three Simpson points: exact for the
+  // moment of a line density linear on the piece.
+  std::vector<double> y_points, big, small;
+  const auto& y = profile.y;
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    const double a = y[k - 1], b = y[k];
+    if (!(b > a)) continue;
+    auto density = [&](const std::vector<double>& h, double at) {
+      const double t = (at - a) / (b - a);
+      return (1 - t) * h[k - 1] * profile.width[k - 1] + t * h[k] * profile.width[k];
+    };
+    std::vector<double> cuts{a};
+    for (double c = (std::floor(a / section_length) + 1) * section_length; c < b;
+         c += section_length)
+      cuts.push_back(c);
+    cuts.push_back(b);
+    for (std::size_t j = 1; j < cuts.size(); ++j) {
+      const double l = cuts[j - 1], r = cuts[j], m = 0.5 * (l + r), w = (r - l) / 6;
+      // End points nudged inside the piece, so that each falls in the piece's own section.
+      const double inset = 1e-9 * (r - l);
+      const double at[3] = {l + inset, m, r - inset}, weight[3] = {w, 4 * w, w};
+      for (int q = 0; q < 3; ++q) {
+        y_points.push_back(at[q]);
+        big.push_back(weight[q] * density(profile.h_big, at[q]));
+        small.push_back(weight[q] * density(profile.h_small, at[q]));
+      }
+    }
+  }
+  return separation_split(y_points, big, y_points, small, section_length);
+}
+
+SeparationSplit final_separation_split(const std::string& checkpoint_path, const Experiment& e,
+                                       double end_cycle) {
+  const dem::Checkpoint c = final_checkpoint(checkpoint_path, e, end_cycle);
+  std::vector<double> y[2], volume[2];
+  for (std::size_t i = 0; i < c.grains.size(); ++i) {
+    const dem::Species s = c.grains.species[i];
+    y[s].push_back(c.grains.y[i]);
+    volume[s].push_back(std::pow(e.grains.diameter(s), 3));
+  }
+  return separation_split(y[dem::big], volume[dem::big], y[dem::small], volume[dem::small],
+                          dem::ChannelGeometry(e.channel).section_length());
 }
 
 SeedStatistics seed_statistics(const std::vector<double>& values) {

@@ -6,6 +6,7 @@
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/calibration/calibration_point.h"
+#include "coupling/continuum_run.h"
 #include "coupling/experiment.h"
 #include "dem/layer_profile.h"
 #include "dem/run.h"
@@ -65,6 +66,28 @@ dem::LayerProfile final_layer_profile(const std::string& checkpoint_path, const 
 /// The centroid int y h W dy / int h W dy of a sampled profile (trapezoid rule), W the width.
 double profile_centroid(const std::vector<double>& y, const std::vector<double>& h,
                         const std::vector<double>& width);
+
+/// The species' centroid separation y_b^c - y_s^c [d_s] as a part between the sections (each
+/// species' volume in a section placed at the section's centre) and a part within them (its
+/// volume-weighted offset from that centre); between + within is the whole. Sections are
+/// [k L_s, (k + 1) L_s). Why: a homogenised model has no structure inside a section, so only
+/// the part between sections is its to reproduce.
+struct SeparationSplit {
+  double between = NAN, within = NAN;
+};
+/// From volumes at axial positions, per species (grains, or the cells of a profile). NaN where
+/// a species has no volume.
+SeparationSplit separation_split(const std::vector<double>& y_big,
+                                 const std::vector<double>& volume_big,
+                                 const std::vector<double>& y_small,
+                                 const std::vector<double>& volume_small, double section_length);
+/// Of a model profile: the line density h W linear between its nodes, integrated exactly
+/// (Simpson's rule on pieces cut at the section boundaries).
+SeparationSplit profile_separation_split(const LayerProfile& profile, double section_length);
+/// Of a run's bed at `end_cycle`, from the checkpoint a finished run leaves where it ends (its
+/// grains' volumes). Throws std::runtime_error as final_layer_profile does.
+SeparationSplit final_separation_split(const std::string& checkpoint_path, const Experiment& e,
+                                       double end_cycle);
 
 /// Mean, sample standard deviation and standard error of the mean of the seeds' values (sd and
 /// error NaN for one seed).

@@ -94,15 +94,18 @@ TEST(MobilityCoupling, CrossMobilitiesAreReciprocalAndThePushGivesTheFreeDrift) 
 TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
   struct Case {
     double chi, beta, push_slope;
+    bool remixing_through_coupling;
   };
-  const Case cases[] = {{0.0, 0.0, 0.0},  {0.9, 0.0, 0.0},  {-0.5, 0.0, 0.0},
-                        {0.0, 1.3, 0.0},  {0.9, 2.0, 0.0},  {-0.5, -0.8, 0},
-                        {0.0, 0.0, 0.05}, {0.9, 1.3, 0.05}, {-0.5, 0.0, -0.08}};
-  for (const auto& [chi, beta, slope] : cases) {
+  const Case cases[] = {{0.0, 0.0, 0.0, true},  {0.9, 0.0, 0.0, true},  {-0.5, 0.0, 0.0, true},
+                        {0.0, 1.3, 0.0, true},  {0.9, 2.0, 0.0, true},  {-0.5, -0.8, 0, true},
+                        {0.0, 0.0, 0.05, true}, {0.9, 1.3, 0.05, true}, {-0.5, 0.0, -0.08, true},
+                        {0.9, 0.0, 0.0, false}, {-0.5, 2.0, 0, false},  {0.9, 1.3, 0.05, false}};
+  for (const auto& [chi, beta, slope, through] : cases) {
     ClosureValues c = coupled(chi, 0.8, beta);
     c.wall_force_big_slope_thin = slope, c.wall_force_big_slope_thick = -0.5 * slope;
     c.wall_force_small_slope_thin = -slope, c.wall_force_small_slope_thick = 0.7 * slope;
     TwoLayerModel model(10.0, 12, c);
+    model.set_remixing_through_coupling(through);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> thickness(0.05, 1.5);
     Vector h(2 * model.nodes());
@@ -129,10 +132,12 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
         }
       }
     }
-    std::printf("chi = %.1f, beta = %.1f, push slope %.2f: largest |J - J_fd| = %.2e of max |J| "
-                "= %.2e\n",
-                chi, beta, slope, worst, scale);
-    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta << ", slope " << slope;
+    std::printf("chi = %.1f, beta = %.1f, push slope %.2f, remixing %s: largest |J - J_fd| = "
+                "%.2e of max |J| = %.2e\n",
+                chi, beta, slope, through ? "through the coupling" : "own layer only", worst,
+                scale);
+    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta << ", slope " << slope
+                                   << ", remixing through the coupling " << through;
   }
 }
 
@@ -277,4 +282,37 @@ TEST(MobilityCoupling, TheOverburdenChangesTheTransientNotTheSteadyState) {
   ClosureValues plain = coupled(0.5, 0.8, 0), loaded = coupled(0.5, 0.8, 1.5);
   plain.overburden_reference_thickness = loaded.overburden_reference_thickness = 0.35;
   expect_same_steady_state_other_transient(plain, loaded, 0.7, 0.5);
+}
+
+// With the remixing of the own layer only, a layer's remixing drives the other layer through
+// nothing: with no push and a vanishing pressure head (K = 1e-9), a bottom layer of uniform
+// thickness under a top layer with a cosine bump stays put (its rate is O(K) against the top
+// layer's remixing rate, O(D)), while through the coupling it is dragged by the top layer's
+// remixing at O(m_sb D_b / m_b). Without coupling the two forms are the same bit for bit.
+TEST(MobilityCoupling, RemixingOfTheOwnLayerOnlyDragsNothing) {
+  auto rates = [](double chi, bool through, Vector& dhdt) {
+    ClosureValues c = coupled(chi);
+    c.wall_force_big = c.wall_force_small = 0, c.earth_pressure = 1e-9;
+    TwoLayerModel model(10.0, 40, c);
+    model.set_remixing_through_coupling(through);
+    Vector h = model.make_state(0.5, 0.6);
+    for (unsigned int i = 0; i < model.nodes(); ++i)
+      h[model.index(big_layer, i)] += 0.3 * std::cos(2 * M_PI * model.node_positions()[i] / 10.0);
+    model.rhs(h, dhdt);
+    double big = 0, small = 0;
+    for (unsigned int i = 0; i < model.nodes(); ++i) {
+      big = std::max(big, std::abs(dhdt[model.index(big_layer, i)]));
+      small = std::max(small, std::abs(dhdt[model.index(small_layer, i)]));
+    }
+    return small / big;
+  };
+  Vector own, through;
+  const double own_ratio = rates(0.9, false, own), through_ratio = rates(0.9, true, through);
+  std::printf("max |dh_s/dt| / max |dh_b/dt|: own layer only %.2e, through the coupling %.2e\n",
+              own_ratio, through_ratio);
+  EXPECT_LT(own_ratio, 1e-6);
+  EXPECT_GT(through_ratio, 0.05);
+  Vector a, b;
+  rates(0.0, false, a), rates(0.0, true, b);
+  for (unsigned int k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << k;
 }

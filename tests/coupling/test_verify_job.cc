@@ -47,6 +47,54 @@ TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
   EXPECT_NEAR(p.kappa, 1 / 0.06, 1e-9);
 }
 
+// Sections of 10 d_s. Big volume at 8 and 18, small at 2 and 12: both species sit alike
+// between the sections (0) and 3 - (-3) = 6 apart within them. All big in the second
+// section's centre and all small in the first's: 10 between, 0 within. Any points: the parts
+// sum to the centroid difference. A profile's within part is that of its nodal interpolant,
+// also where nodes straddle a section boundary (the pieces are cut there): against a midpoint
+// sum of 2e5 points (error about (1e-4)^2 of the moments), to 1e-6.
+TEST(Verification, TheSeparationSplitsIntoBetweenAndWithinTheSections) {
+  SeparationSplit s = separation_split({8, 18}, {1, 1}, {2, 12}, {1, 1}, 10);
+  EXPECT_NEAR(s.between, 0, 1e-12);
+  EXPECT_NEAR(s.within, 6, 1e-12);
+  s = separation_split({15}, {2}, {5}, {1}, 10);
+  EXPECT_NEAR(s.between, 10, 1e-12);
+  EXPECT_NEAR(s.within, 0, 1e-12);
+  const std::vector<double> yb{0.5, 3.7, 11.2, 19.9, 14.1}, vb{1, 2.7, 0.4, 1.3, 2};
+  const std::vector<double> ys{1.1, 9.9, 10.1, 16.6}, vs{2, 1, 1.5, 0.7};
+  auto centroid = [](const std::vector<double>& y, const std::vector<double>& v) {
+    double m = 0, w = 0;
+    for (std::size_t k = 0; k < y.size(); ++k) m += y[k] * v[k], w += v[k];
+    return m / w;
+  };
+  s = separation_split(yb, vb, ys, vs, 10);
+  EXPECT_NEAR(s.between + s.within, centroid(yb, vb) - centroid(ys, vs), 1e-12);
+  EXPECT_TRUE(std::isnan(separation_split({}, {}, ys, vs, 10).between));
+  LayerProfile p;
+  const double a = 0.8, b = 0.05; // h_b = a + b (y - 15) on [10, 20], a on [0, 10]
+  for (double y = 0; y <= 20 + 1e-9; y += 20.0 / 7) {
+    p.y.push_back(y);
+    p.width.push_back(1);
+    p.h_big.push_back(y < 10 ? a : a + b * (y - 15));
+    p.h_small.push_back(0.5);
+  }
+  // Nodes at 8.57 and 11.43 straddle the boundary at 10.
+  double m[2] = {0, 0}, v[2] = {0, 0};
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) {
+    const double y = (k + 0.5) * 20.0 / n;
+    std::size_t j = 1;
+    while (p.y[j] < y) ++j;
+    const double t = (y - p.y[j - 1]) / (p.y[j] - p.y[j - 1]);
+    const double h = (1 - t) * p.h_big[j - 1] + t * p.h_big[j];
+    const int sec = y < 10 ? 0 : 1;
+    m[sec] += h * (y - (sec + 0.5) * 10), v[sec] += h;
+  }
+  const double within_big = (m[0] + m[1]) / (v[0] + v[1]);
+  s = profile_separation_split(p, 10);
+  EXPECT_NEAR(s.within, within_big, 1e-6); // the small layer is uniform: no offset
+}
+
 int verify(const std::vector<std::string>& overrides, const fs::path& out) {
   VerifyJob job;
   return testing::run_job_quietly(job, overrides, out);
@@ -112,7 +160,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   }
   std::istringstream table_rows(testing::read_text(dir / "out" / "verification.csv"));
   std::getline(table_rows, line);
-  EXPECT_EQ(cells(line).size(), 24u);
+  EXPECT_EQ(cells(line).size(), 30u);
   int rows = 0;
   while (std::getline(table_rows, line)) {
     const auto v = cells(line);
@@ -121,6 +169,9 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     EXPECT_NEAR(mean, 0.5 * (sigma[rpm][0] + sigma[rpm][1]), 1e-7 * (1 + std::abs(mean)));
     EXPECT_NEAR(dem_p, 0.5 * (gradient[rpm][0] + gradient[rpm][1]), 1e-7 * (1 + std::abs(dem_p)));
     EXPECT_NEAR(std::stod(v[20]), model_gradient[rpm], 1e-7 * (1 + std::abs(model_gradient[rpm])));
+    // The model's split sums to its centroid difference (trapezoid against exact: dy^2 terms).
+    EXPECT_NEAR(std::stod(v[28]) + std::stod(v[29]), std::stod(v[15]) - std::stod(v[12]), 1e-2);
+    EXPECT_TRUE(std::isfinite(std::stod(v[24])) && std::isfinite(std::stod(v[26]))) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 2);
