@@ -46,8 +46,8 @@ struct IntegrationReport {
 /// each layer's volume to 1e-12 relative, min h >= -1e-14, and the integrated energy rising
 /// between outputs by at most what the time error allows: dE = sum mu M dh with
 /// |dh| <= rtol |h|, so rtol |E|. The energy is checked only where it is the flow's Lyapunov
-/// function (`energy_dissipates`: false with pushes that depend on h_b, which have no
-/// potential).
+/// function (`energy_dissipates`: TwoLayerModel::is_gradient_flow, false with pushes that
+/// depend on h_b, which have no potential, and with coupled remixing of the own layer only).
 std::vector<std::string> invariant_violations(const IntegrationReport& report, double final_energy,
                                               double relative_tolerance,
                                               bool energy_dissipates = true);

@@ -25,12 +25,13 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "Layers at t = 0, both of uniform composition: flat: uniform thickness; left "
                "half: all grains in y < L_t/2, the right half dry; jump: thickness 1.5 H on the "
                "left half and 0.5 H on the right (stress cases).");
-  r.add_choice("remixing", remixing, {"through the coupling", "own layer only"},
-               "How the layers' remixing enters the coupled fluxes. through the coupling: each "
-               "layer is driven by the other's whole potential, remixing term included (a "
-               "gradient flow); own layer only: by the other's pressure head and push alone, so "
-               "that a layer's remixing flux is its own -D_l dh_l/dy, as D_l is measured (each "
-               "species' own mean-square displacement). The same without coupling (chi = 0).");
+  r.add_choice("remixing", remixing, {"own layer only", "through the coupling"},
+               "How the layers' remixing enters the coupled fluxes. own layer only: the coupling "
+               "carries the other layer's pressure head and push alone, so that a layer's "
+               "remixing flux is its own -D_l dh_l/dy, as D_l is measured (each species' own "
+               "mean-square displacement); through the coupling: the other's whole potential, "
+               "remixing term included (the gradient flow of the model's energy). The same "
+               "without coupling (chi = 0).");
 }
 
 void ContinuumOutputParameters::declare(ParameterRegistry& r) {

@@ -19,8 +19,9 @@ struct ContinuumModelParameters {
   int cells_per_section = 10;           ///< the benchmark's choice (docs/continuum.md)
   int refinements = 0;                  ///< global refinements: each halves every cell
   std::string initial_layers = "flat";  ///< flat | left half | jump
-  /// through the coupling | own layer only (TwoLayerModel::set_remixing_through_coupling)
-  std::string remixing = "through the coupling";
+  /// own layer only | through the coupling (TwoLayerModel::set_remixing_through_coupling; the
+  /// library's default is the gradient flow, the case's the remixing as it is measured)
+  std::string remixing = "own layer only";
   void declare(ParameterRegistry& r);
   /// Cells of the whole mesh: cells per section x sections x 2^refinements.
   long cells(int sections) const {

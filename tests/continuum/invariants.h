@@ -13,7 +13,7 @@ inline void expect_invariants(const ratchet::continuum::IntegrationReport& repor
                               const ratchet::continuum::TwoLayerModel& model,
                               const ratchet::continuum::Vector& h, double rtol) {
   for (const std::string& broken : ratchet::continuum::invariant_violations(
-           report, model.energy(h), rtol, !model.closures().pushes_depend_on_thickness()))
+           report, model.energy(h), rtol, model.is_gradient_flow()))
     ADD_FAILURE() << "invariant broken: " << broken;
 }
 
