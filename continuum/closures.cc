@@ -297,12 +297,13 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "chi: cross-coupling of the layers' mobilities. The big layer drifts by m_bs = 2 chi "
         "sqrt(m_b m_s / r) h_s/(h_b + h_s) per unit force per mass on the small one, the small "
         "by m_sb = 2 chi sqrt(r m_b m_s) h_b/(h_b + h_s) per force on the big one (Onsager-"
-        "symmetric; a gradient flow for |chi| <= 1). 0: independent layers. Needs r > 0.");
+        "symmetric; with model/remixing = through the coupling a gradient flow for |chi| <= 1). "
+        "0: independent layers. Needs r > 0.");
   r.add("small overburden rate", v.small_overburden_rate, "1/d_s", kClosureRanges[9].min,
         kClosureRanges[9].max,
         "beta: the bottom layer's mobility and remixing are m_s exp(-beta (h_b - h_ref)) and "
-        "D_s exp(-beta (h_b - h_ref)) under a top layer h_b thick (a gradient flow for any "
-        "beta: the cross mobilities scale with sqrt of it). 0: independent of h_b.");
+        "D_s exp(-beta (h_b - h_ref)) under a top layer h_b thick (the cross mobilities scale "
+        "with sqrt of it, so a gradient flow stays one for any beta). 0: independent of h_b.");
   r.add("overburden reference thickness", v.overburden_reference_thickness, "d_s",
         kClosureRanges[10].min, kClosureRanges[10].max,
         "h_ref: the top layer's thickness at which mobility small, diffusion small and the "

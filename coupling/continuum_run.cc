@@ -54,8 +54,9 @@ ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
     r.profile.pressure.push_back(closures.pressure_ratio() * hb);
   }
   for (continuum::Layer l : {big_layer, small_layer}) r.relaxation[l] = model.relaxation_time(h, l);
+  r.energy_checked = model.is_gradient_flow();
   r.broken = continuum::invariant_violations(r.report, r.final_energy, c.time.relative_tolerance,
-                                             model.is_gradient_flow());
+                                             r.energy_checked);
   r.seconds = wall_now() - t0;
   return r;
 }

@@ -35,6 +35,7 @@ struct ContinuumResult {
   double final_energy = 0;
   double relaxation[2] = {0, 0};   ///< TwoLayerModel::relaxation_time per Layer, final state
   std::vector<std::string> broken; ///< continuum::invariant_violations (empty: all hold)
+  bool energy_checked = true;      ///< the flow is a gradient flow, so E must not rise
   double seconds = 0;
 
   /// A layer whose relaxation time is over 100 times the time reached is effectively frozen:

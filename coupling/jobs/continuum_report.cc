@@ -135,6 +135,7 @@ io::Json continuum_summary(const ContinuumResult& r, const ContinuumCase& c) {
                      {"min_thickness", r.report.min_thickness},
                      {"max_energy_rise", r.report.max_energy_rise},
                      {"final_energy", r.final_energy},
+                     {"energy_checked", r.energy_checked},
                      {"relative_tolerance", c.time.relative_tolerance},
                      {"positivity_rejections", r.report.positivity_rejections},
                      {"positivity_projections", r.report.projections},

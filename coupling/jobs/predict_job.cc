@@ -59,7 +59,7 @@ bool same_value(const std::string& a, const std::string& b) {
     if (e.empty()) return false;
     char* end = nullptr;
     v = std::strtod(e.c_str(), &end);
-    return end == e.c_str() + e.size();
+    return end == e.c_str() + e.size() && std::isfinite(v); // "nan", "inf": compared as text
   };
   const auto x = entries(a), y = entries(b);
   if (x.size() != y.size()) return false;

@@ -460,7 +460,10 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
           "L_s = "
        << number(section_length)
        << " d_s from y = 0; DEM: the final checkpoints, the seeds' mean; model: its profile). A "
-          "homogenised model has no structure within a section:\n\n"
+          "homogenised model's within part comes from its smooth profile alone (its slope across "
+          "each section); the DEM's also from the structure a section holds (grains heaped at "
+          "its steps). The DEM's split is of the final snapshot, its centroids above are window "
+          "means:\n\n"
           "| N [rpm] | between, DEM | between, model | within, DEM | within, model |\n"
           "|---|---|---|---|---|\n";
     for (const auto& c : table)
@@ -486,14 +489,19 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
        << " frequencies.\n";
     out.write("report.md", md.str());
   }
-  // A table without its calibration's summary.json has no recorded cost to add.
+  // A table without its calibration's summary.json has no recorded cost to add; runs with no
+  // recorded cost give no fraction.
   char cost[160];
-  if (std::isfinite(model_cost_fraction))
+  if (!std::isfinite(calibration_seconds))
+    std::snprintf(cost, sizeof cost,
+                  " (calibration cost unknown: no summary.json beside the table)");
+  else if (std::isfinite(model_cost_fraction))
     std::snprintf(cost, sizeof cost, " + calibration %.0f s of runs (model cost %.2f of the DEM's)",
                   calibration_seconds, model_cost_fraction);
   else
     std::snprintf(cost, sizeof cost,
-                  " (calibration cost unknown: no summary.json beside the table)");
+                  " + calibration %.0f s of runs (the DEM's cost is not recorded)",
+                  calibration_seconds);
   std::printf("verification: N_opt = %.1f rpm (DEM, %d seed(s)) vs %.1f rpm (model) at %g cycles; "
               "rms(model - DEM) = %.3f, max |z| = %.1f, same direction at %d of %zu "
               "frequencies; DEM %.0f s vs model %.2f s%s\n",

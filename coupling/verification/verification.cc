@@ -164,35 +164,21 @@ SeparationSplit separation_split(const std::vector<double>& y_big,
 }
 
 SeparationSplit profile_separation_split(const LayerProfile& profile, double section_length) {
-  // Each piece between nodes and section boundaries as three Simpson points: exact for the
-  // moment of a line density linear on the piece.
-  std::vector<double> y_points, big, small;
+  std::vector<double> at, big, small;
   const auto& y = profile.y;
   for (std::size_t k = 1; k < y.size(); ++k) {
-    const double a = y[k - 1], b = y[k];
-    if (!(b > a)) continue;
-    auto density = [&](const std::vector<double>& h, double at) {
-      const double t = (at - a) / (b - a);
-      return (1 - t) * h[k - 1] * profile.width[k - 1] + t * h[k] * profile.width[k];
-    };
-    std::vector<double> cuts{a};
-    for (double c = (std::floor(a / section_length) + 1) * section_length; c < b;
-         c += section_length)
-      cuts.push_back(c);
-    cuts.push_back(b);
-    for (std::size_t j = 1; j < cuts.size(); ++j) {
-      const double l = cuts[j - 1], r = cuts[j], m = 0.5 * (l + r), w = (r - l) / 6;
-      // End points nudged inside the piece, so that each falls in the piece's own section.
-      const double inset = 1e-9 * (r - l);
-      const double at[3] = {l + inset, m, r - inset}, weight[3] = {w, 4 * w, w};
-      for (int q = 0; q < 3; ++q) {
-        y_points.push_back(at[q]);
-        big.push_back(weight[q] * density(profile.h_big, at[q]));
-        small.push_back(weight[q] * density(profile.h_small, at[q]));
-      }
+    const double dy = y[k] - y[k - 1];
+    if (!(dy > 0)) continue;
+    // The nodes nudged towards the cell's midpoint, so that both fall in its section.
+    const double inset = 1e-9 * dy;
+    for (const auto& [node, position] :
+         {std::pair<std::size_t, double>{k - 1, y[k - 1] + inset}, {k, y[k] - inset}}) {
+      at.push_back(position);
+      big.push_back(0.5 * dy * profile.h_big[node] * profile.width[node]);
+      small.push_back(0.5 * dy * profile.h_small[node] * profile.width[node]);
     }
   }
-  return separation_split(y_points, big, y_points, small, section_length);
+  return separation_split(at, big, at, small, section_length);
 }
 
 SeparationSplit final_separation_split(const std::string& checkpoint_path, const Experiment& e,

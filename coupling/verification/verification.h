@@ -70,8 +70,9 @@ double profile_centroid(const std::vector<double>& y, const std::vector<double>&
 /// The species' centroid separation y_b^c - y_s^c [d_s] as a part between the sections (each
 /// species' volume in a section placed at the section's centre) and a part within them (its
 /// volume-weighted offset from that centre); between + within is the whole. Sections are
-/// [k L_s, (k + 1) L_s). Why: a homogenised model has no structure inside a section, so only
-/// the part between sections is its to reproduce.
+/// [k L_s, (k + 1) L_s). Why: the DEM's sections hold structure of their own (grains heaped
+/// at the steps) that a homogenised model cannot have; its within part comes from its smooth
+/// slope across each section alone.
 struct SeparationSplit {
   double between = NAN, within = NAN;
 };
@@ -81,8 +82,9 @@ SeparationSplit separation_split(const std::vector<double>& y_big,
                                  const std::vector<double>& volume_big,
                                  const std::vector<double>& y_small,
                                  const std::vector<double>& volume_small, double section_length);
-/// Of a model profile: the line density h W linear between its nodes, integrated exactly
-/// (Simpson's rule on pieces cut at the section boundaries).
+/// Of a model profile, by the trapezoid rule of profile_centroid (so that between + within is
+/// the difference of its centroids): each cell's two nodal halves belong to the cell's
+/// section (that of its midpoint).
 SeparationSplit profile_separation_split(const LayerProfile& profile, double section_length);
 /// Of a run's bed at `end_cycle`, from the checkpoint a finished run leaves where it ends (its
 /// grains' volumes). Throws std::runtime_error as final_layer_profile does.

@@ -316,3 +316,36 @@ TEST(MobilityCoupling, RemixingOfTheOwnLayerOnlyDragsNothing) {
   rates(0.0, false, a), rates(0.0, true, b);
   for (unsigned int k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], b[k]) << k;
 }
+
+// In the own-layer form the coupling's drag acts on the mechanical forces but not on the
+// remixing, so the steady state depends on the mobilities: chi = 0 and chi = 0.8 run to 40
+// relaxation times on a 20 d_s channel (80 cells) must both be steady (|dh/dt| below 1e-6 of
+// its value at the start), keep every invariant, and differ by far more than the solvers'
+// tolerance (1e-8 relative, as in expect_same_steady_state_other_transient: a margin of 100).
+TEST(MobilityCoupling, InTheOwnLayerFormTheMobilitiesChangeTheSteadyState) {
+  auto steady = [](const ClosureValues& c, Vector& h) {
+    TwoLayerModel model(20.0, 80, c);
+    model.set_remixing_through_coupling(false);
+    h = model.make_state(0.5, 0.5);
+    Vector rate;
+    model.rhs(h, rate);
+    const double start = rate.linfty_norm();
+    const double tau =
+        std::max(model.relaxation_time(h, big_layer), model.relaxation_time(h, small_layer));
+    TimeParameters time;
+    time.end_time = 40 * tau, time.output_interval = 4 * tau;
+    time.relative_tolerance = 1e-8, time.absolute_tolerance = 1e-11;
+    const auto report = integrate(model, h, time);
+    expect_invariants(report, model, h, time.relative_tolerance);
+    model.rhs(h, rate);
+    EXPECT_LT(rate.linfty_norm(), 1e-6 * start) << "not steady";
+    return model.segregation_index(h);
+  };
+  Vector h0, h1;
+  const double s0 = steady(coupled(0.0), h0), s1 = steady(coupled(0.8), h1);
+  Vector diff = h1;
+  diff -= h0;
+  std::printf("own-layer remixing, steady sigma_s: chi = 0 %.6f, chi = 0.8 %.6f (|dh| %.2e)\n", s0,
+              s1, diff.linfty_norm());
+  EXPECT_GT(diff.linfty_norm(), 100 * 100 * 1e-8 * h0.linfty_norm());
+}

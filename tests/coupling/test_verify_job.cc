@@ -50,9 +50,7 @@ TEST(Verification, SeedStatisticsAndTheFinalSigmaAreTheirDefinitions) {
 // Sections of 10 d_s. Big volume at 8 and 18, small at 2 and 12: both species sit alike
 // between the sections (0) and 3 - (-3) = 6 apart within them. All big in the second
 // section's centre and all small in the first's: 10 between, 0 within. Any points: the parts
-// sum to the centroid difference. A profile's within part is that of its nodal interpolant,
-// also where nodes straddle a section boundary (the pieces are cut there): against a midpoint
-// sum of 2e5 points (error about (1e-4)^2 of the moments), to 1e-6.
+// sum to the centroid difference.
 TEST(Verification, TheSeparationSplitsIntoBetweenAndWithinTheSections) {
   SeparationSplit s = separation_split({8, 18}, {1, 1}, {2, 12}, {1, 1}, 10);
   EXPECT_NEAR(s.between, 0, 1e-12);
@@ -70,29 +68,32 @@ TEST(Verification, TheSeparationSplitsIntoBetweenAndWithinTheSections) {
   s = separation_split(yb, vb, ys, vs, 10);
   EXPECT_NEAR(s.between + s.within, centroid(yb, vb) - centroid(ys, vs), 1e-12);
   EXPECT_TRUE(std::isnan(separation_split({}, {}, ys, vs, 10).between));
+}
+
+// A profile on [0, 20], nodes every dy = 0.5 (one on the section boundary at 10), width 2:
+// h_b = a on the first section, a + b (y - 10) on the second; h_s uniform. By the trapezoid
+// rule (exact for the linear volumes) V_0 = 10 a W, V_1 = 10 (a + 5 b) W, and the second
+// section's moment about its centre is that of (y - 15) h_b, b L^3/12, plus the rule's error
+// (dy^2/12) int 2 b = 20 b dy^2/12, times W. The small layer has no offset and sits at 10.
+// The parts sum to the difference of profile_centroid's centroids.
+TEST(Verification, AProfilesSeparationSplitsByTheTrapezoidRule) {
+  const double a = 0.8, b = 0.05, dy = 0.5, W = 2;
   LayerProfile p;
-  const double a = 0.8, b = 0.05; // h_b = a + b (y - 15) on [10, 20], a on [0, 10]
-  for (double y = 0; y <= 20 + 1e-9; y += 20.0 / 7) {
+  for (int k = 0; k <= 40; ++k) {
+    const double y = k * dy;
     p.y.push_back(y);
-    p.width.push_back(1);
-    p.h_big.push_back(y < 10 ? a : a + b * (y - 15));
+    p.width.push_back(W);
+    p.h_big.push_back(y <= 10 ? a : a + b * (y - 10));
     p.h_small.push_back(0.5);
   }
-  // Nodes at 8.57 and 11.43 straddle the boundary at 10.
-  double m[2] = {0, 0}, v[2] = {0, 0};
-  const int n = 200000;
-  for (int k = 0; k < n; ++k) {
-    const double y = (k + 0.5) * 20.0 / n;
-    std::size_t j = 1;
-    while (p.y[j] < y) ++j;
-    const double t = (y - p.y[j - 1]) / (p.y[j] - p.y[j - 1]);
-    const double h = (1 - t) * p.h_big[j - 1] + t * p.h_big[j];
-    const int sec = y < 10 ? 0 : 1;
-    m[sec] += h * (y - (sec + 0.5) * 10), v[sec] += h;
-  }
-  const double within_big = (m[0] + m[1]) / (v[0] + v[1]);
-  s = profile_separation_split(p, 10);
-  EXPECT_NEAR(s.within, within_big, 1e-6); // the small layer is uniform: no offset
+  const double v0 = 10 * a * W, v1 = 10 * (a + 5 * b) * W;
+  const double moment = (b * 1000 / 12 + 20 * b * dy * dy / 12) * W;
+  const SeparationSplit s = profile_separation_split(p, 10);
+  EXPECT_NEAR(s.between, (5 * v0 + 15 * v1) / (v0 + v1) - 10, 1e-8);
+  EXPECT_NEAR(s.within, moment / (v0 + v1), 1e-8);
+  EXPECT_NEAR(s.between + s.within,
+              profile_centroid(p.y, p.h_big, p.width) - profile_centroid(p.y, p.h_small, p.width),
+              1e-8);
 }
 
 int verify(const std::vector<std::string>& overrides, const fs::path& out) {
@@ -169,8 +170,10 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     EXPECT_NEAR(mean, 0.5 * (sigma[rpm][0] + sigma[rpm][1]), 1e-7 * (1 + std::abs(mean)));
     EXPECT_NEAR(dem_p, 0.5 * (gradient[rpm][0] + gradient[rpm][1]), 1e-7 * (1 + std::abs(dem_p)));
     EXPECT_NEAR(std::stod(v[20]), model_gradient[rpm], 1e-7 * (1 + std::abs(model_gradient[rpm])));
-    // The model's split sums to its centroid difference (trapezoid against exact: dy^2 terms).
-    EXPECT_NEAR(std::stod(v[28]) + std::stod(v[29]), std::stod(v[15]) - std::stod(v[12]), 1e-2);
+    // The model's split sums to its centroid difference (the same trapezoid rule; the nodes
+    // nudged by 1e-9 of a cell, the CSV's 8 digits).
+    EXPECT_NEAR(std::stod(v[28]) + std::stod(v[29]), std::stod(v[15]) - std::stod(v[12]),
+                1e-6 * (1 + std::abs(std::stod(v[15]))));
     EXPECT_TRUE(std::isfinite(std::stod(v[24])) && std::isfinite(std::stod(v[26]))) << line;
     ++rows;
   }
