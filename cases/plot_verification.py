@@ -4,7 +4,9 @@ seed, and the seeds' mean with its standard error) against the calibrated model 
 the 16-84 % band of the resampled closure tables), both optimal frequencies marked
 (verification.png); and sigma_s against cycle at each frequency, DEM against model
 (history.png, from history.csv); and the layer thicknesses h_b(y), h_s(y) at the observation
-time, DEM against model (profiles.png, from profiles.csv). Writes them beside verification.csv.
+time, DEM against model (profiles.png, from profiles.csv); and the species' separation
+y_b^c - y_s^c split between and within the sections against N, DEM against model
+(separation.png, where verification.csv has the split). Writes them beside verification.csv.
 Usage: cases/plot_verification.py OUTPUT_DIR   (Debian python3 with python3-matplotlib)
 Exit code 0 when the figure was written, 1 when there is nothing to plot."""
 import argparse
@@ -60,6 +62,23 @@ def main():
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     save(fig, os.path.join(args.output_dir, "verification.png"))
+
+    if "dem_between_sections" in col:
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        for part, colour in (("between", "C0"), ("within", "C2")):
+            dem = col[f"dem_{part}_sections"]
+            err = [e if math.isfinite(e) else 0 for e in col[f"dem_{part}_sections_error"]]
+            ax.errorbar(n, dem, yerr=err, fmt="s-", color=colour, capsize=3,
+                        label=f"{part} sections, DEM")
+            ax.plot(n, col[f"model_{part}_sections"], "o--", color=colour,
+                    label=f"{part} sections, model")
+        ax.axhline(0, color="0.7", linewidth=0.8)
+        ax.set_xlabel("shaking frequency N [rpm]")
+        ax.set_ylabel("y_b^c - y_s^c [d_s]")
+        ax.set_title("separation between and within sections", fontsize=9)
+        ax.legend(loc="best", fontsize=8)
+        fig.tight_layout()
+        save(fig, os.path.join(args.output_dir, "separation.png"))
 
     history = by_frequency(read_rows(os.path.join(args.output_dir, "history.csv")))
     if history:
