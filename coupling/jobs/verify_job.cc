@@ -113,12 +113,14 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
                 frequencies().size(), seeds, size, cycles, normal_stiffness_, steps_per_collision_,
                 verification_.cache_directory.c_str());
+  auto overrides = [&](const FullRun& r) {
+    return full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_,
+                              steps_per_collision_, verification_.pressure);
+  };
   auto measure = [&](FullRun& r, bool cached_only) {
     char label[80];
     std::snprintf(label, sizeof label, "full DEM run at N = %g rpm, seed %d", r.rpm, r.seed);
-    r.run = run_cached_dem(full_run_overrides(scene_, r.rpm, r.seed, cycles, normal_stiffness_,
-                                              steps_per_collision_, verification_.pressure),
-                           verification_.cache_directory, cycles, cached_only, label);
+    r.run = run_cached_dem(overrides(r), verification_.cache_directory, cycles, cached_only, label);
     std::vector<std::string> columns{"cycle", "sigma_s", "small_centroid", "big_centroid"};
     if (verification_.pressure)
       columns.insert(columns.end(), {"pressure_gradient", "scaled_pressure_gradient"});
@@ -133,23 +135,30 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   // Round robin; then each rank reads the others' runs from the cache.
   std::vector<double> shared(3 * runs.size(), 0.0); // source code, seconds, cycles run
   const std::size_t mine = (runs.size() + size - 1 - rank) / size;
-  std::size_t done_here = 0, ran = 0;
-  double seconds_running = 0;
+  // ETA from this call's cycles: those still to run (cached runs have none, shorter ones
+  // their difference), at the cost per cycle of those run so far.
+  double cycles_left = 0;
+  if (talk)
+    for (std::size_t k = rank; k < runs.size(); k += size)
+      cycles_left += cycles_to_run(overrides(runs[k]), verification_.cache_directory, cycles);
+  std::size_t done_here = 0;
+  double seconds_running = 0, cycles_running = 0;
   for (std::size_t k = rank; k < runs.size(); k += size) {
     FullRun& r = runs[k];
     measure(r, false);
     ++done_here;
-    if (r.run.source != "cached") seconds_running += r.run.seconds, ++ran;
+    seconds_running += r.run.seconds, cycles_running += r.run.cycles_run;
+    cycles_left = std::max(0.0, cycles_left - r.run.cycles_run);
     shared[3 * k] = r.run.source == "ran" ? 1 : r.run.source == "extended" ? 2 : 0;
     shared[3 * k + 1] = r.run.seconds, shared[3 * k + 2] = r.run.cycles_run;
-    // ETA from this call's runs: those still to do, at the mean cost of those run so far.
-    const double per_run = ran > 0 ? seconds_running / ran : 0;
+    const double per_cycle = cycles_running > 0 ? seconds_running / cycles_running : 0;
     if (talk)
       std::printf("[verify] %zu/%zu%s  N = %g rpm, seed %d  %s  sigma_s = %+.4f  elapsed %s  "
                   "ETA %s\n",
                   done_here, mine, size > 1 ? " of rank 0" : "", r.rpm, r.seed,
                   r.run.source.c_str(), r.sigma, clock_text(wall_now() - start).c_str(),
-                  clock_text(per_run * (mine - done_here)).c_str());
+                  per_cycle > 0 || cycles_left == 0 ? clock_text(per_cycle * cycles_left).c_str()
+                                                    : "unknown");
     std::fflush(stdout);
   }
   ranks::barrier();
