@@ -217,11 +217,11 @@ double TwoLayerModel::remixing_potential(const Vector& h, Layer l, unsigned int 
   return ew > 0 ? ew * std::log(std::max(h[index(l, i)], 0.0) + kLogFloor) : 0;
 }
 
-double TwoLayerModel::potential(const Vector& h, Layer l, unsigned int i) const {
+double TwoLayerModel::mechanical_potential(const Vector& h, Layer l, unsigned int i) const {
   const double Kg = c_.earth_pressure; // g = 1
   const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)];
   const double head = l == big_layer ? hb + hs : hs + c_.pressure_ratio() * hb;
-  return Kg * head - force(l) * push_coordinate_[i] + remixing_potential(h, l, i);
+  return Kg * head - force(l) * push_coordinate_[i];
 }
 
 double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) const {
@@ -231,13 +231,14 @@ double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) 
 
 void TwoLayerModel::potentials(const Vector& h) const {
   // Once per node (each node has two edges), both layers (the coupling drives one by the other).
-  for (Layer l : {big_layer, small_layer})
-    for (unsigned int i = 0; i < nodes(); ++i) mu_[l][i] = potential(h, l, i);
-  if (!remixing_through_coupling_)
-    for (Layer l : {big_layer, small_layer}) {
-      remixing_[l].resize(nodes());
-      for (unsigned int i = 0; i < nodes(); ++i) remixing_[l][i] = remixing_potential(h, l, i);
+  for (Layer l : {big_layer, small_layer}) {
+    if (!remixing_through_coupling_) remixing_[l].resize(nodes());
+    for (unsigned int i = 0; i < nodes(); ++i) {
+      const double remixing = remixing_potential(h, l, i);
+      mu_[l][i] = mechanical_potential(h, l, i) + remixing;
+      if (!remixing_through_coupling_) remixing_[l][i] = remixing;
     }
+  }
   // Once per edge, for both layers' fluxes.
   if (c_.pushes_depend_on_thickness())
     for (std::size_t k = 0; k < edges_.size(); ++k) push_[k] = push_correction(h, edges_[k]);

@@ -179,9 +179,10 @@ private:
   double driving_difference(Layer l, const Edge& e, double coupling,
                             const PushCorrection& pc) const;
   static Layer other(Layer l) { return l == big_layer ? small_layer : big_layer; }
-  double potential(const Vector& h, Layer l, unsigned int node) const;
-  double remixing_potential(const Vector& h, Layer l, unsigned int node) const; ///< its ln h part
-  double potential_slope(const Vector& h, Layer l, unsigned int node) const;    ///< d mu / d h_l
+  /// mu_l at a node is the sum of these: pressure head and push, and the remixing's ln h part.
+  double mechanical_potential(const Vector& h, Layer l, unsigned int node) const;
+  double remixing_potential(const Vector& h, Layer l, unsigned int node) const;
+  double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l
   double entropy_weight(Layer l) const; ///< D_l / m_l (0 for an immobile layer)
   double mobility(Layer l) const;
   double force(Layer l) const;
