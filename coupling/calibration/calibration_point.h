@@ -9,6 +9,7 @@
 #include "coupling/calibration/calibration_parameters.h"
 #include "dem/run.h"
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <utility>
@@ -66,6 +67,9 @@ struct CalibrationRun {
   double cost = 0;       ///< wall time of the run itself (its summary.json), also when cached
   double cycles_run = 0; ///< shaking cycles run for it in this process
   std::vector<std::string> warnings; ///< from its summary.json (settling not converged, ...)
+  /// y_b^c - y_s^c within the cell's sections at its end [d_s]: a snapshot of the structure a
+  /// section holds (verification.h, SeparationSplit); NaN where its checkpoint lies elsewhere.
+  double within_sections = NAN;
 };
 
 /// The time-series columns measure_point reads (for a cell of `sections` sections), and the

@@ -8,6 +8,7 @@
 #include "coupling/io/json.h"
 #include "coupling/jobs/cached_dem_run.h"
 #include "coupling/jobs/calibrate_report.h"
+#include "coupling/verification/verification.h"
 
 #include <cmath>
 #include <cstdio>
@@ -125,6 +126,14 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
   }
   r.measured = measure_point(series, calibration_.sections, calibration_.transient_cycles, cycles,
                              calibration_.block_cycles);
+  // The cell's sections are the scene's, so the scene's geometry gives their length.
+  Experiment e = scene_.experiment;
+  e.shaking.frequency_rpm = p.rpm;
+  try {
+    r.within_sections = final_separation_split((dir / "checkpoint.bin").string(), e, cycles).within;
+  } catch (const std::runtime_error&) {
+    // a cached run longer than this window ends elsewhere
+  }
   return r;
 }
 

@@ -256,7 +256,7 @@ std::string runs_csv(const CalibrationReport& r) {
   s << "frequency,force_big,force_small,big_fill,drift_big,drift_big_error,drift_small,"
        "drift_small_error,diffusion_big,diffusion_big_error,diffusion_small,"
        "diffusion_small_error,push_big,push_big_error,push_small,push_small_error,pressure,"
-       "pressure_error,from_cycle,to_cycle,source,key,seconds,cost,warnings\n";
+       "pressure_error,from_cycle,to_cycle,source,key,seconds,cost,warnings,within_sections\n";
   for (const auto& run : r.runs) {
     const auto& m = run.measured;
     s << number(run.point.rpm) << "," << number(run.point.force_big) << ","
@@ -266,7 +266,7 @@ std::string runs_csv(const CalibrationReport& r) {
       s << "," << number(e->value) << "," << number(e->error);
     s << "," << number(m.from_cycle) << "," << number(m.to_cycle) << "," << run.source << ","
       << run.key << "," << number(run.seconds) << "," << number(run.cost) << ","
-      << run.warnings.size() << "\n";
+      << run.warnings.size() << "," << number(run.within_sections) << "\n";
   }
   return s.str();
 }

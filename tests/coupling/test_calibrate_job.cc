@@ -126,13 +126,19 @@ TEST(CalibrateJob, WritesATableTheContinuumReadsAndReusesItsCache) {
   while (std::getline(runs, line)) {
     std::istringstream h(header), r(line);
     std::string name, value;
-    double fill = 0, from = 0, to = 0;
+    double fill = 0, from = 0, to = 0, within = NAN;
     while (std::getline(h, name, ',') && std::getline(r, value, ',')) {
       if (name == "big_fill") fill = std::stod(value);
       if (name == "from_cycle") from = std::stod(value);
       if (name == "to_cycle") to = std::stod(value);
+      if (name == "within_sections") within = std::stod(value);
     }
     EXPECT_NEAR(to - from, fill == 1 ? 2.0 : 3.0, 1e-3) << line; // to a time step, as above
+    // Every run ends at its window, so its snapshot is there; each species' offset from a
+    // section's centre lies within +-L_s/2, so their difference within +-L_s (the default
+    // scene's 12.5575 d_s).
+    EXPECT_TRUE(std::isfinite(within)) << line;
+    EXPECT_LT(std::abs(within), 12.5575) << line;
     cell_runs += fill != 1;
   }
   EXPECT_EQ(cell_runs, 6);
