@@ -131,8 +131,8 @@ CalibrationRun CalibrateJob::run_point(const CalibrationPoint& p, double cycles,
   e.shaking.frequency_rpm = p.rpm;
   try {
     r.within_sections = final_separation_split((dir / "checkpoint.bin").string(), e, cycles).within;
-  } catch (const std::runtime_error&) {
-    // a cached run longer than this window ends elsewhere
+  } catch (const std::exception&) {
+    // a cached run longer than this window ends elsewhere; a diagnostic, never a failure
   }
   return r;
 }

@@ -287,7 +287,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     e.shaking.frequency_rpm = r.rpm;
     try {
       r.split = final_separation_split((r.run.dir / "checkpoint.bin").string(), e, cycles);
-    } catch (const std::runtime_error&) {
+    } catch (const std::exception&) {
       // profiles_csv has said so already
     }
   }
