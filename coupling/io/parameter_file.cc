@@ -22,15 +22,6 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-bool parse_double(const std::string& text, double& out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(t.c_str(), &end);
-  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
-}
-
 /// Empty if `text` is printable UTF-8 (tabs and line ends allowed), else where it is not.
 std::string first_non_text(const std::string& text) {
   int line = 1;
@@ -54,6 +45,15 @@ std::string range_text(double min, double max) {
 }
 
 } // namespace
+
+bool parse_double(const std::string& text, double& out) {
+  const std::string t = trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(t.c_str(), &end);
+  return errno == 0 && end == t.c_str() + t.size() && std::isfinite(out);
+}
 
 void ParameterFile::enter(const std::string& subsection) {
   prm_.enter_subsection(subsection);

@@ -15,6 +15,9 @@
 
 namespace ratchet::io {
 
+/// A finite number and nothing else but surrounding blanks: how parameter values are read.
+bool parse_double(const std::string& text, double& out);
+
 using ratchet::format_number;
 using ratchet::ParameterError;
 

@@ -2,6 +2,7 @@
 #include "coupling/jobs/predict_job.h"
 
 #include "coupling/base/csv_cells.h"
+#include "coupling/base/input_file.h"
 #include "coupling/base/parameter_error.h"
 #include "coupling/base/wall_clock.h"
 #include "coupling/io/json.h"
@@ -12,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -46,26 +46,11 @@ namespace {
 // Whether two parameter values say the same: entry by entry of a comma list, as numbers where
 // both parse as numbers ("14" and "14.0" are one width), else as trimmed text.
 bool same_value(const std::string& a, const std::string& b) {
-  auto entries = [](const std::string& text) {
-    std::vector<std::string> out;
-    std::stringstream s(text);
-    for (std::string e; std::getline(s, e, ',');) {
-      const auto first = e.find_first_not_of(" \t"), last = e.find_last_not_of(" \t");
-      out.push_back(first == std::string::npos ? "" : e.substr(first, last - first + 1));
-    }
-    return out;
-  };
-  auto number = [](const std::string& e, double& v) {
-    if (e.empty()) return false;
-    char* end = nullptr;
-    v = std::strtod(e.c_str(), &end);
-    return end == e.c_str() + e.size() && std::isfinite(v); // "nan", "inf": compared as text
-  };
-  const auto x = entries(a), y = entries(b);
+  const auto x = split_csv(a), y = split_csv(b);
   if (x.size() != y.size()) return false;
   for (std::size_t k = 0; k < x.size(); ++k) {
     double u = 0, v = 0;
-    const bool numeric = number(x[k], u) && number(y[k], v);
+    const bool numeric = io::parse_double(x[k], u) && io::parse_double(y[k], v);
     if (numeric ? std::abs(u - v) > 1e-12 * std::max(std::abs(u), std::abs(v)) : x[k] != y[k])
       return false;
   }
