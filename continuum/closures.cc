@@ -17,7 +17,7 @@ namespace ratchet::continuum {
 
 namespace {
 /// The closures a table can hold, in the order of column_names() and kClosureRanges.
-constexpr std::size_t kClosureColumns = 15;
+constexpr std::size_t kClosureColumns = 17;
 double& closure_field(ClosureValues& v, int column) {
   double* fields[kClosureColumns] = {&v.wall_force_big,
                                      &v.wall_force_small,
@@ -33,7 +33,9 @@ double& closure_field(ClosureValues& v, int column) {
                                      &v.wall_force_big_slope_thin,
                                      &v.wall_force_big_slope_thick,
                                      &v.wall_force_small_slope_thin,
-                                     &v.wall_force_small_slope_thick};
+                                     &v.wall_force_small_slope_thick,
+                                     &v.earth_pressure_big,
+                                     &v.earth_pressure_small};
   return *fields[column];
 }
 
@@ -42,10 +44,10 @@ struct ClosureRange {
   double min, max;
 };
 /// In the order of column_names(); the parameters in declare() use the same ranges.
-constexpr ClosureRange kClosureRanges[] = {{-100, 100}, {-100, 100}, {0, 1e6},   {0, 1e6},
-                                           {0, 1e6},    {0, 1e6},    {0, 10},    {1e-6, 100},
-                                           {-1, 1},     {-100, 100}, {0, 1e3},   {-100, 100},
-                                           {-100, 100}, {-100, 100}, {-100, 100}};
+constexpr ClosureRange kClosureRanges[] = {
+    {-100, 100}, {-100, 100}, {0, 1e6},    {0, 1e6},    {0, 1e6}, {0, 1e6},
+    {0, 10},     {1e-6, 100}, {-1, 1},     {-100, 100}, {0, 1e3}, {-100, 100},
+    {-100, 100}, {-100, 100}, {-100, 100}, {0, 100},    {0, 100}};
 static_assert(sizeof(kClosureRanges) / sizeof(kClosureRanges[0]) == kClosureColumns,
               "one range per closure column");
 constexpr ClosureRange kFrequencyRange{0, 1e4}; ///< rpm, as shaking/frequency
@@ -87,7 +89,9 @@ const std::vector<std::string>& ClosureTable::column_names() {
                                               "wall_force_big_slope_thin",
                                               "wall_force_big_slope_thick",
                                               "wall_force_small_slope_thin",
-                                              "wall_force_small_slope_thick"};
+                                              "wall_force_small_slope_thick",
+                                              "earth_pressure_big",
+                                              "earth_pressure_small"};
   if (names.size() != kClosureColumns) throw std::logic_error("closure column names");
   return names;
 }
@@ -293,6 +297,13 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "grains/density ratio it must give r = kappa_P rho_b/rho_s <= 1 (r > 1 is ill-posed).");
   r.add("earth pressure", v.earth_pressure, "-", kClosureRanges[7].min, kClosureRanges[7].max,
         "K: ratio of axial to vertical normal stress in the layers.");
+  r.add("earth pressure big", v.earth_pressure_big, "-", kClosureRanges[15].min,
+        kClosureRanges[15].max,
+        "K_b: the top layer's own K, where the layers' differ; 0: earth pressure. The pile's "
+        "head pushes layer l by K_l g dH/dy, so with K_b != K_s the model is no longer a "
+        "gradient flow.");
+  r.add("earth pressure small", v.earth_pressure_small, "-", kClosureRanges[16].min,
+        kClosureRanges[16].max, "K_s: the bottom layer's own K; 0: earth pressure.");
   r.add("mobility coupling", v.mobility_coupling, "-", kClosureRanges[8].min, kClosureRanges[8].max,
         "chi: cross-coupling of the layers' mobilities. The big layer drifts by m_bs = 2 chi "
         "sqrt(m_b m_s / r) h_s/(h_b + h_s) per unit force per mass on the small one, the small "

@@ -19,6 +19,17 @@ struct ClosureValues {
   double diffusion_big = 0, diffusion_small = 0; ///< D_b, D_s: remixing [d_s sqrt(g d_s)]
   double pressure_factor = 1;                    ///< kappa_P: P = kappa_P rho_b g h_b [-]
   double earth_pressure = 1;                     ///< K [-]
+  /// K_b, K_s: a layer's own ratio of axial to vertical stress, where the layers' differ
+  /// (the calibration measures both); 0: K. With K_b != K_s the pile's head pushes the layers
+  /// unequally and the flow is no longer a gradient flow.
+  double earth_pressure_big = 0, earth_pressure_small = 0;
+  double big_earth_pressure() const {
+    return earth_pressure_big > 0 ? earth_pressure_big : earth_pressure;
+  }
+  double small_earth_pressure() const {
+    return earth_pressure_small > 0 ? earth_pressure_small : earth_pressure;
+  }
+  bool earth_pressures_differ() const { return big_earth_pressure() != small_earth_pressure(); }
   /// chi in [-1, 1]: how strongly a force on one layer moves the other (the mobility matrix's
   /// off-diagonal, relative to the largest a gradient flow allows) [-].
   double mobility_coupling = 0;

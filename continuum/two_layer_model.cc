@@ -92,7 +92,8 @@ std::vector<double> cell_sizes(const ChannelProfile& p, unsigned int cells) {
 TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
                              const ClosureValues& closures)
     : length_(profile.length), c_(closures), fe_(1), dofs_(mesh_),
-      upwind_width_(kUpwindWidth * closures.earth_pressure) {
+      upwind_width_(kUpwindWidth *
+                    std::max(closures.big_earth_pressure(), closures.small_earth_pressure())) {
   if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
   // g_l = a_l H_o / (H_b + H_s) is the cross mobility over the own one (see cross_coupling).
   const double m_b = closures.mobility_big, m_s = closures.mobility_small;
@@ -204,6 +205,9 @@ Vector TwoLayerModel::make_state(double big_thickness, double small_thickness) c
 double TwoLayerModel::mobility(Layer l) const {
   return l == big_layer ? c_.mobility_big : c_.mobility_small;
 }
+double TwoLayerModel::earth_pressure(Layer l) const {
+  return l == big_layer ? c_.big_earth_pressure() : c_.small_earth_pressure();
+}
 double TwoLayerModel::force(Layer l) const {
   return l == big_layer ? c_.wall_force_big : c_.wall_force_small;
 }
@@ -218,7 +222,7 @@ double TwoLayerModel::remixing_potential(const Vector& h, Layer l, unsigned int 
 }
 
 double TwoLayerModel::mechanical_potential(const Vector& h, Layer l, unsigned int i) const {
-  const double Kg = c_.earth_pressure; // g = 1
+  const double Kg = earth_pressure(l); // g = 1
   const double hb = h[index(big_layer, i)], hs = h[index(small_layer, i)];
   const double head = l == big_layer ? hb + hs : hs + c_.pressure_ratio() * hb;
   return Kg * head - force(l) * push_coordinate_[i];
@@ -226,7 +230,7 @@ double TwoLayerModel::mechanical_potential(const Vector& h, Layer l, unsigned in
 
 double TwoLayerModel::potential_slope(const Vector& h, Layer l, unsigned int i) const {
   const double ew = entropy_weight(l);
-  return c_.earth_pressure + (ew > 0 ? ew / (std::max(h[index(l, i)], 0.0) + kLogFloor) : 0);
+  return earth_pressure(l) + (ew > 0 ? ew / (std::max(h[index(l, i)], 0.0) + kLogFloor) : 0);
 }
 
 void TwoLayerModel::potentials(const Vector& h) const {
@@ -271,7 +275,7 @@ double TwoLayerModel::coupled_difference(Layer l, const Edge& e, const PushCorre
 }
 
 double TwoLayerModel::coupled_slope(const Vector& h, Layer l, unsigned int i) const {
-  return remixing_through_coupling_ ? potential_slope(h, l, i) : c_.earth_pressure;
+  return remixing_through_coupling_ ? potential_slope(h, l, i) : earth_pressure(l);
 }
 
 double TwoLayerModel::driving_difference(Layer l, const Edge& e, double coupling,
@@ -312,15 +316,15 @@ void TwoLayerModel::add_source(double t, Vector& dhdt) const {
 
 void TwoLayerModel::assemble_jacobian(const Vector& h) {
   jacobian_ = 0;
-  const double Kg = c_.earth_pressure;
+  const double Kb = earth_pressure(big_layer), Ks = earth_pressure(small_layer);
   potentials(h);
   for (Layer l : {big_layer, small_layer}) {
     const double m0 = mobility(l);
     if (m0 == 0) continue;
     const Layer o = other(l);
     // d mu_l / d h_o and d mu_o / d h_l: the head of the bottom layer holds r h_b.
-    const double cross = l == big_layer ? Kg : Kg * c_.pressure_ratio();
-    const double cross_o = l == big_layer ? Kg * c_.pressure_ratio() : Kg;
+    const double cross = l == big_layer ? Kb : Ks * c_.pressure_ratio();
+    const double cross_o = l == big_layer ? Ks * c_.pressure_ratio() : Kb;
     for (const Edge& e : edges_) {
       const double hi = h[index(l, e.i)], hj = h[index(l, e.j)];
       const Overburden ob = overburden(h, e);
@@ -373,7 +377,7 @@ double TwoLayerModel::segregation_index(const Vector& h) const {
 }
 
 double TwoLayerModel::energy(const Vector& h) const {
-  const double Kg = c_.earth_pressure, r = c_.pressure_ratio();
+  const double Kg = c_.big_earth_pressure(), r = c_.pressure_ratio();
   auto phi = [](double v) {
     const double u = std::max(v, 0.0) + kLogFloor;
     return u * std::log(u) - v;
@@ -395,7 +399,7 @@ double TwoLayerModel::relaxation_time(const Vector& h, Layer l) const {
   const double phi =
       l == small_layer ? c_.small_overburden_factor(volume(h, big_layer) / area_) : 1.0;
   const double D = phi * (l == big_layer ? c_.diffusion_big : c_.diffusion_small);
-  const double rate = phi * mobility(l) * c_.earth_pressure * volume(h, l) / area_ + D;
+  const double rate = phi * mobility(l) * earth_pressure(l) * volume(h, l) / area_ + D;
   return rate > 0 ? length_ * length_ / rate : std::numeric_limits<double>::infinity();
 }
 

@@ -101,11 +101,12 @@ public:
   /// own mean-square displacement); no longer a gradient flow.
   void set_remixing_through_coupling(bool on) { remixing_through_coupling_ = on; }
   bool remixing_through_coupling() const { return remixing_through_coupling_; }
-  /// Whether the flow is the gradient flow of energy(): pushes independent of h_b and the
-  /// remixing through the coupling (or no coupling).
+  /// Whether the flow is the gradient flow of energy(): pushes independent of h_b, one K for
+  /// both layers and the remixing through the coupling (or no coupling).
   bool is_gradient_flow() const {
     const bool coupled = cross_scale_[0] != 0 || cross_scale_[1] != 0;
-    return !c_.pushes_depend_on_thickness() && (remixing_through_coupling_ || !coupled);
+    return !c_.pushes_depend_on_thickness() && !c_.earth_pressures_differ() &&
+           (remixing_through_coupling_ || !coupled);
   }
 
   double volume(const Vector& h, Layer l) const; ///< int W h_l dy
@@ -185,6 +186,7 @@ private:
   double potential_slope(const Vector& h, Layer l, unsigned int node) const; ///< d mu / d h_l
   double entropy_weight(Layer l) const; ///< D_l / m_l (0 for an immobile layer)
   double mobility(Layer l) const;
+  double earth_pressure(Layer l) const; ///< K_l, the head's weight in layer l's potential
   double force(Layer l) const;
 
   double length_;

@@ -32,6 +32,26 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "mean-square displacement); through the coupling: the other's whole potential, "
                "remixing term included (the gradient flow of the model's energy). The same "
                "without coupling (chi = 0).");
+  r.add_choice("earth pressure", earth_pressure, {"common", "per layer"},
+               "How the pile's head pushes the layers. common: both by K g dH/dy (closures/earth "
+               "pressure); per layer: layer l by its own K_l g dH/dy (closures/earth pressure "
+               "big and small, from the table's earth_pressure_big and earth_pressure_small: "
+               "each layer's sigma_yy/sigma_zz in the calibration cell). With K_b != K_s the "
+               "model is no longer a gradient flow.");
+}
+
+continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::ClosureValues c) const {
+  if (earth_pressure == "common") {
+    c.earth_pressure_big = c.earth_pressure_small = 0;
+  } else if (!(c.earth_pressure_big > 0 && c.earth_pressure_small > 0)) {
+    throw std::invalid_argument(
+        "model/earth pressure = per layer needs each layer's K: closures/earth pressure big = " +
+        format_number(c.earth_pressure_big) +
+        " and earth pressure small = " + format_number(c.earth_pressure_small) +
+        " (allowed: (0, 100]; a table gives them as columns earth_pressure_big, "
+        "earth_pressure_small)");
+  }
+  return c;
 }
 
 void ContinuumOutputParameters::declare(ParameterRegistry& r) {
@@ -90,7 +110,8 @@ void ContinuumCase::prepare(const std::string& case_dir) {
     dem::ChannelGeometry check(channel);
     closures.taper_angle_deg = channel.taper_angle_deg;
     closures.load(case_dir);
-    for (double n : frequencies()) closures.at_frequency(n); // range and r <= 1 at every N
+    for (double n : frequencies()) // range, r <= 1 and the model's K at every N
+      model.applied_to(closures.at_frequency(n));
   } catch (const std::invalid_argument& e) {
     throw ParameterError(e.what());
   }

@@ -22,6 +22,12 @@ struct ContinuumModelParameters {
   /// own layer only | through the coupling (TwoLayerModel::set_remixing_through_coupling; the
   /// library's default is the gradient flow, the case's the remixing as it is measured)
   std::string remixing = "own layer only";
+  /// common | per layer: whether the pile's head pushes each layer by the table's K or by its
+  /// own K_l (closures earth_pressure_big, earth_pressure_small)
+  std::string earth_pressure = "common";
+  /// The closures as this model uses them: with `common` the per-layer K are dropped. Throws
+  /// std::invalid_argument naming model/earth pressure when `per layer` finds no K_l.
+  continuum::ClosureValues applied_to(continuum::ClosureValues c) const;
   void declare(ParameterRegistry& r);
   /// Cells of the whole mesh: cells per section x sections x 2^refinements.
   long cells(int sections) const {

@@ -23,7 +23,7 @@ ContinuumResult run_continuum(const ContinuumCase& c, double rpm,
   // it gives (measured: about a fifth of the run time spent in TBB and sched_yield), and a
   // fixed serial order makes every run of a case give the same bits.
   dealii::MultithreadInfo::set_thread_limit(1);
-  const continuum::ClosureValues closures = c.closures.at_frequency(rpm);
+  const continuum::ClosureValues closures = c.model.applied_to(c.closures.at_frequency(rpm));
   continuum::TwoLayerModel model(c.profile(), c.cells(), closures);
   model.set_remixing_through_coupling(c.model.remixing == "through the coupling");
   continuum::Vector h = initial_layers(model, c.experiment, c.model.initial_layers);

@@ -117,7 +117,7 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
         closures.use_table(families_[c.family].table);
         closures.taper_angle_deg = d.taper_angle;
         try {
-          closures.at_frequency(rpm);
+          case_.model.applied_to(closures.at_frequency(rpm));
         } catch (const std::invalid_argument& e) {
           throw ParameterError("design " + d.label() + ", " + number(rpm) + " rpm: " + e.what());
         }

@@ -95,13 +95,27 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
   struct Case {
     double chi, beta, push_slope;
     bool remixing_through_coupling;
+    double earth_pressure_big = 0, earth_pressure_small = 0; // 0: the common K
   };
-  const Case cases[] = {{0.0, 0.0, 0.0, true},  {0.9, 0.0, 0.0, true},  {-0.5, 0.0, 0.0, true},
-                        {0.0, 1.3, 0.0, true},  {0.9, 2.0, 0.0, true},  {-0.5, -0.8, 0, true},
-                        {0.0, 0.0, 0.05, true}, {0.9, 1.3, 0.05, true}, {-0.5, 0.0, -0.08, true},
-                        {0.9, 0.0, 0.0, false}, {-0.5, 2.0, 0, false},  {0.9, 1.3, 0.05, false}};
-  for (const auto& [chi, beta, slope, through] : cases) {
+  const Case cases[] = {{0.0, 0.0, 0.0, true},
+                        {0.9, 0.0, 0.0, true},
+                        {-0.5, 0.0, 0.0, true},
+                        {0.0, 1.3, 0.0, true},
+                        {0.9, 2.0, 0.0, true},
+                        {-0.5, -0.8, 0, true},
+                        {0.0, 0.0, 0.05, true},
+                        {0.9, 1.3, 0.05, true},
+                        {-0.5, 0.0, -0.08, true},
+                        {0.9, 0.0, 0.0, false},
+                        {-0.5, 2.0, 0, false},
+                        {0.9, 1.3, 0.05, false},
+                        // each layer its own K (the default scene's K_b ~ 1.2, K_s ~ 3.6)
+                        {0.0, 0.0, 0.0, true, 1.2, 3.6},
+                        {0.9, 1.3, 0.05, false, 1.2, 3.6},
+                        {-0.5, 0.0, 0.0, true, 2.5, 0.7}};
+  for (const auto& [chi, beta, slope, through, kb, ks] : cases) {
     ClosureValues c = coupled(chi, 0.8, beta);
+    c.earth_pressure_big = kb, c.earth_pressure_small = ks;
     c.wall_force_big_slope_thin = slope, c.wall_force_big_slope_thick = -0.5 * slope;
     c.wall_force_small_slope_thin = -slope, c.wall_force_small_slope_thick = 0.7 * slope;
     TwoLayerModel model(10.0, 12, c);
@@ -132,12 +146,13 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
         }
       }
     }
-    std::printf("chi = %.1f, beta = %.1f, push slope %.2f, remixing %s: largest |J - J_fd| = "
-                "%.2e of max |J| = %.2e\n",
-                chi, beta, slope, through ? "through the coupling" : "own layer only", worst,
-                scale);
-    EXPECT_LT(worst, 1e-8 * scale) << "chi = " << chi << ", beta = " << beta << ", slope " << slope
-                                   << ", remixing through the coupling " << through;
+    std::printf("chi = %.1f, beta = %.1f, push slope %.2f, remixing %s, K_b %.1f, K_s %.1f: "
+                "largest |J - J_fd| = %.2e of max |J| = %.2e\n",
+                chi, beta, slope, through ? "through the coupling" : "own layer only",
+                c.big_earth_pressure(), c.small_earth_pressure(), worst, scale);
+    EXPECT_LT(worst, 1e-8 * scale)
+        << "chi = " << chi << ", beta = " << beta << ", slope " << slope
+        << ", remixing through the coupling " << through << ", K_b " << kb << ", K_s " << ks;
   }
 }
 

@@ -65,6 +65,9 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"sweep/frequencies=100, 90"}, "unsorted"),
                      {"sweep/frequencies", "100, 90", "increase strictly"});
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
+  expect_clear_error(
+      run({"model/earth pressure=per layer", "closures/earth pressure big=1.2"}, "per_layer"),
+      {"model/earth pressure", "earth pressure small", "0"});
   // 100000 cells x 2 sections (the default experiment) x 2^4 = 3.2 million > 2 million.
   expect_clear_error(run({"model/cells per section=100000", "model/refinements=4"}, "huge"),
                      {"model/refinements", "3200000", "2000000"});
