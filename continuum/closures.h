@@ -21,7 +21,8 @@ struct ClosureValues {
   double earth_pressure = 1;                     ///< K [-]
   /// K_b, K_s: a layer's own ratio of axial to vertical stress, where the layers' differ
   /// (the calibration measures both); 0: K. With K_b != K_s the pile's head pushes the layers
-  /// unequally and the flow is no longer a gradient flow.
+  /// unequally, sigma_yy jumps at the interface (TwoLayerModel's interface traction, which
+  /// needs K_s >= K_b) and the flow is no longer a gradient flow.
   double earth_pressure_big = 0, earth_pressure_small = 0;
   double big_earth_pressure() const {
     return earth_pressure_big > 0 ? earth_pressure_big : earth_pressure;

@@ -95,6 +95,11 @@ TwoLayerModel::TwoLayerModel(const ChannelProfile& profile, unsigned int cells,
       upwind_width_(kUpwindWidth *
                     std::max(closures.big_earth_pressure(), closures.small_earth_pressure())) {
   if (cells < 2) throw std::invalid_argument("continuum mesh needs at least 2 cells");
+  if (closures.small_earth_pressure() < closures.big_earth_pressure())
+    throw std::invalid_argument(
+        "K_s = " + std::to_string(closures.small_earth_pressure()) +
+        " < K_b = " + std::to_string(closures.big_earth_pressure()) +
+        ": the interface traction would be anti-diffusive in the bottom layer (ill-posed)");
   // g_l = a_l H_o / (H_b + H_s) is the cross mobility over the own one (see cross_coupling).
   const double m_b = closures.mobility_big, m_s = closures.mobility_small;
   const double chi = closures.mobility_coupling, r = closures.pressure_ratio();
@@ -246,6 +251,31 @@ void TwoLayerModel::potentials(const Vector& h) const {
   // Once per edge, for both layers' fluxes.
   if (c_.pushes_depend_on_thickness())
     for (std::size_t k = 0; k < edges_.size(); ++k) push_[k] = push_correction(h, edges_[k]);
+  if (c_.earth_pressures_differ()) {
+    interface_.resize(edges_.size());
+    for (std::size_t k = 0; k < edges_.size(); ++k)
+      interface_[k] = interface_traction(h, edges_[k]);
+  }
+}
+
+TwoLayerModel::InterfaceTraction TwoLayerModel::interface_traction(const Vector& h,
+                                                                   const Edge& e) const {
+  const double dk = (earth_pressure(small_layer) - earth_pressure(big_layer)) * c_.pressure_ratio();
+  const double hbi = h[index(big_layer, e.i)], hbj = h[index(big_layer, e.j)];
+  const double Hb = 0.5 * (std::max(hbi, 0.0) + std::max(hbj, 0.0));
+  const double si = std::max(h[index(small_layer, e.i)], 0.0) + kLogFloor;
+  const double sj = std::max(h[index(small_layer, e.j)], 0.0) + kLogFloor;
+  const double dlog = std::log(si) - std::log(sj);
+  InterfaceTraction t;
+  t.value = dk * Hb * dlog;
+  t.dhs_i = dk * Hb / si, t.dhs_j = -dk * Hb / sj;
+  t.dhb_i = hbi > 0 ? 0.5 * dk * dlog : 0, t.dhb_j = hbj > 0 ? 0.5 * dk * dlog : 0;
+  return t;
+}
+
+const TwoLayerModel::InterfaceTraction& TwoLayerModel::edge_interface(const Edge& e) const {
+  static const InterfaceTraction none;
+  return interface_.empty() ? none : interface_[static_cast<std::size_t>(&e - edges_.data())];
 }
 
 const TwoLayerModel::PushCorrection& TwoLayerModel::edge_push(const Edge& e) const {
@@ -266,7 +296,8 @@ TwoLayerModel::PushCorrection TwoLayerModel::push_correction(const Vector& h, co
 }
 
 double TwoLayerModel::potential_difference(Layer l, const Edge& e, const PushCorrection& pc) const {
-  return mu_[l][e.i] - mu_[l][e.j] + pc.value[l];
+  const double d = mu_[l][e.i] - mu_[l][e.j] + pc.value[l];
+  return l == small_layer ? d + edge_interface(e).value : d;
 }
 
 double TwoLayerModel::coupled_difference(Layer l, const Edge& e, const PushCorrection& pc) const {
@@ -341,6 +372,13 @@ void TwoLayerModel::assemble_jacobian(const Vector& h) {
       const int hb_col = l == big_layer ? 0 : 2; // the pushes depend on h_b (cols or cols + 1)
       d_own[hb_col] += pc.dhb[l], d_own[hb_col + 1] += pc.dhb[l];
       d_oth[hb_col] += pc.dhb[o], d_oth[hb_col + 1] += pc.dhb[o];
+      if (!interface_.empty()) { // in the bottom layer's difference: own or the other's
+        const InterfaceTraction& it = edge_interface(e);
+        double* d_small = l == small_layer ? d_own : d_oth;
+        const int hs_col = l == small_layer ? 0 : 2;
+        d_small[hs_col] += it.dhs_i, d_small[hs_col + 1] += it.dhs_j;
+        d_small[hb_col] += it.dhb_i, d_small[hb_col + 1] += it.dhb_j;
+      }
       const unsigned int cols[4] = {index(l, e.i), index(l, e.j), index(o, e.i), index(o, e.j)};
       double dxi[4];
       for (int c = 0; c < 4; ++c) dxi[c] = d_own[c] + g.g * d_oth[c] + dmu_o * g.dg[c];

@@ -165,7 +165,19 @@ private:
     std::array<double, 2> value{{0, 0}}, dhb{{0, 0}}; ///< by Layer
   };
   PushCorrection push_correction(const Vector& h, const Edge& e) const;
-  /// Both layers' mu at the nodes, into mu_, and each edge's push correction, into push_.
+  /// With K_s != K_b, sigma_yy jumps at the interface from K_b P to K_s P; depth-integrating
+  /// each layer's sigma_yy with the top layer's K_b P as the traction on the interface leaves
+  /// the bottom layer the force -(K_s - K_b) r h_b d ln h_s/dy per unit mass beyond its head.
+  /// On an edge: (K_s - K_b) r H_b (ln h_s,i - ln h_s,j), H_b the edge's mean h_b, added to
+  /// the bottom layer's potential difference, and its derivatives in h_s and h_b at each node.
+  struct InterfaceTraction {
+    double value = 0, dhs_i = 0, dhs_j = 0, dhb_i = 0, dhb_j = 0;
+  };
+  InterfaceTraction interface_traction(const Vector& h, const Edge& e) const;
+  /// Edge e's interface traction from the last potentials() (none with one K).
+  const InterfaceTraction& edge_interface(const Edge& e) const;
+  /// Both layers' mu at the nodes, into mu_, and each edge's push correction and interface
+  /// traction, into push_ and interface_.
   void potentials(const Vector& h) const;
   /// Edge e's push correction from the last potentials() (none without push slopes).
   const PushCorrection& edge_push(const Edge& e) const;
@@ -205,6 +217,8 @@ private:
   bool remixing_through_coupling_ = true;
   /// scratch: each edge's push correction (empty without push slopes)
   mutable std::vector<PushCorrection> push_;
+  /// scratch: each edge's interface traction (empty with one K)
+  mutable std::vector<InterfaceTraction> interface_;
   /// a_l of cross_coupling: 2 chi sqrt(m_s/(r m_b)) for the top layer, 2 chi sqrt(r m_b/m_s) for
   /// the bottom one; 0 without coupling or with an immobile layer.
   std::array<double, 2> cross_scale_{{0, 0}};

@@ -36,8 +36,9 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "How the pile's head pushes the layers. common: both by K g dH/dy (closures/earth "
                "pressure); per layer: layer l by its own K_l g dH/dy (closures/earth pressure "
                "big and small, from the table's earth_pressure_big and earth_pressure_small: "
-               "each layer's sigma_yy/sigma_zz in the calibration cell). With K_b != K_s the "
-               "model is no longer a gradient flow.");
+               "each layer's sigma_yy/sigma_zz in the calibration cell), and the bottom layer "
+               "also by the jump of sigma_yy at the interface, (K_s - K_b) r h_b d ln h_s/dy "
+               "(needs K_s >= K_b). With K_b != K_s the model is no longer a gradient flow.");
 }
 
 continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::ClosureValues c) const {
@@ -50,6 +51,13 @@ continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::Closure
         " and earth pressure small = " + format_number(c.earth_pressure_small) +
         " (allowed: (0, 100]; a table gives them as columns earth_pressure_big, "
         "earth_pressure_small)");
+  } else if (c.earth_pressure_small < c.earth_pressure_big) {
+    throw std::invalid_argument(
+        "model/earth pressure = per layer: closures/earth pressure small = " +
+        format_number(c.earth_pressure_small) +
+        " is below earth pressure big = " + format_number(c.earth_pressure_big) +
+        " (allowed: K_s >= K_b; below, the interface traction makes the bottom layer "
+        "anti-diffusive, an ill-posed model)");
   }
   return c;
 }

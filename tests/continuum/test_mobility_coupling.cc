@@ -112,7 +112,7 @@ TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
                         // each layer its own K (the default scene's K_b ~ 1.2, K_s ~ 3.6)
                         {0.0, 0.0, 0.0, true, 1.2, 3.6},
                         {0.9, 1.3, 0.05, false, 1.2, 3.6},
-                        {-0.5, 0.0, 0.0, true, 2.5, 0.7}};
+                        {-0.5, 0.0, 0.0, true, 0.7, 2.5}};
   for (const auto& [chi, beta, slope, through, kb, ks] : cases) {
     ClosureValues c = coupled(chi, 0.8, beta);
     c.earth_pressure_big = kb, c.earth_pressure_small = ks;

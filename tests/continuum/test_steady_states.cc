@@ -219,23 +219,28 @@ TEST(ContinuumSteadyState, TwoLayersConvergeToTheThreeZoneState) {
   expect_second_order(errors);
 }
 
-// Each layer pushed back by its own K (closures earth_pressure_big/small): uncoupled layers
-// with the same push f and the same remixing weight w = D/m have zero fluxes where
-//   w (ln h_l)' = f - K_l H',   so   w ln(h_b/h_s) - (K_s - K_b) H = const
-// along the channel. With one K the layers keep their ratio and sigma_s = 0; with K_s > K_b the
-// pile holds the small layer back more, the big one ends downstream (sigma_s > 0), and
-// swapping the K reverses it. The scheme holds the relation node by node (a zero upwinded flux
-// between wet nodes needs a zero potential difference), so its spread is set by the log floor
-// (w e / h ~ 1e-6 for h ~ 0.1) and the steady stop: below 1e-5 on any mesh. sigma_s on 40 and
-// 80 cells agrees within 10 % (only H's quadrature differs).
+// Each layer pushed back by its own K (closures earth_pressure_big/small) and the bottom one by
+// the interface traction: uncoupled layers with the same push f and the same remixing weight
+// w = D/m have zero fluxes where (r = 1)
+//   w (ln h_b)' = f - K_b H',   (w + (K_s - K_b) h_b) (ln h_s)' = f - K_s H',
+// so on every edge w d ln h_b - (w + (K_s - K_b) h_b) d ln h_s - (K_s - K_b) dH = 0, h_b at the
+// edge's mean. The scheme holds that relation edge by edge (a zero upwinded flux between wet
+// nodes needs a zero potential difference); what is left comes from the steady stop (1e-9)
+// and the solver tolerance: below 1e-7. With one K the layers keep their ratio and sigma_s = 0;
+// with K_s > K_b the pile holds the small layer back more and the big one ends downstream
+// (sigma_s > 0), on 40 and 80 cells within 10 % (only H's quadrature differs). K_s < K_b is
+// rejected: there the interface traction would be anti-diffusive.
 TEST(ContinuumSteadyState, EachLayersOwnEarthPressureSetsTheirRatioAlongThePile) {
   const double L = 20, f = 0.04, w = 0.1; // both layers stay wet: ln h is smooth
-  auto steady = [&](double kb, double ks, unsigned int cells, double& defect) {
+  auto make = [&](double kb, double ks) {
     ClosureValues c = closures(f, f, 1.0);
     c.mobility_big = 0.6, c.mobility_small = 0.3;
     c.diffusion_big = w * c.mobility_big, c.diffusion_small = w * c.mobility_small;
     c.earth_pressure_big = kb, c.earth_pressure_small = ks;
-    TwoLayerModel model(L, cells, c);
+    return c;
+  };
+  auto steady = [&](double kb, double ks, unsigned int cells, double& defect) {
+    TwoLayerModel model(L, cells, make(kb, ks));
     EXPECT_EQ(model.is_gradient_flow(), kb == ks);
     Vector h = model.make_state(0.6, 0.7);
     TimeParameters time;
@@ -244,25 +249,27 @@ TEST(ContinuumSteadyState, EachLayersOwnEarthPressureSetsTheirRatioAlongThePile)
     const auto report = integrate(model, h, time);
     EXPECT_TRUE(report.steady) << kb << " " << ks << ", " << cells << " cells";
     expect_invariants(report, model, h, time.relative_tolerance);
-    double lo = INFINITY, hi = -INFINITY;
-    for (unsigned int i = 0; i < model.nodes(); ++i) {
-      const double hb = h[model.index(big_layer, i)], hs = h[model.index(small_layer, i)];
-      const double g = w * std::log(hb / hs) - (ks - kb) * (hb + hs);
-      lo = std::min(lo, g), hi = std::max(hi, g);
+    auto ln = [](double v) { return std::log(v + TwoLayerModel::kLogFloor); };
+    defect = 0;
+    for (unsigned int i = 0; i + 1 < model.nodes(); ++i) {
+      const double bi = h[model.index(big_layer, i)], bj = h[model.index(big_layer, i + 1)];
+      const double si = h[model.index(small_layer, i)], sj = h[model.index(small_layer, i + 1)];
+      const double r = w * (ln(bi) - ln(bj)) -
+                       (w + (ks - kb) * 0.5 * (bi + bj)) * (ln(si) - ln(sj)) -
+                       (ks - kb) * (bi + si - bj - sj);
+      defect = std::max(defect, std::abs(r));
     }
-    defect = hi - lo;
     return model.segregation_index(h);
   };
-  double d_common, d_coarse, d_fine, d_swapped;
+  double d_common, d_coarse, d_fine;
   const double common = steady(2.0, 2.0, 80, d_common);
   const double coarse = steady(1.0, 1.5, 40, d_coarse), fine = steady(1.0, 1.5, 80, d_fine);
-  const double swapped = steady(1.5, 1.0, 80, d_swapped);
-  std::printf("steady sigma_s: one K %.2e (defect %.2e); K_b 1, K_s 1.5: %.4f (defect %.2e on "
-              "40 cells, %.2e on 80); swapped %.4f (defect %.2e)\n",
-              common, d_common, fine, d_coarse, d_fine, swapped, d_swapped);
+  std::printf("steady sigma_s: one K %.2e (defect %.2e); K_b 1, K_s 1.5: %.4f on 80 cells "
+              "(defect %.2e), %.4f on 40 (defect %.2e)\n",
+              common, d_common, fine, d_fine, coarse, d_coarse);
   EXPECT_LT(std::abs(common), 1e-6);
   EXPECT_GT(fine, 0.05);
-  EXPECT_LT(swapped, -0.05);
-  for (double d : {d_common, d_coarse, d_fine, d_swapped}) EXPECT_LT(d, 1e-5);
+  for (double d : {d_common, d_coarse, d_fine}) EXPECT_LT(d, 1e-7);
   EXPECT_NEAR(coarse, fine, 0.1 * fine);
+  EXPECT_THROW(TwoLayerModel(L, 40, make(1.5, 1.0)), std::invalid_argument);
 }
