@@ -118,9 +118,12 @@ public:
   /// G(y) = int_0^y g (y itself for a uniform push),
   /// so that dE/dh_b = r mu_b and dE/dh_s = mu_s: non-increasing along the flow (with pushes
   /// independent of h_b; otherwise they have no potential and E, taken at f_l, need not fall).
+  /// With K_b != K_s it is evaluated with K = K_b and is no Lyapunov function of the flow
+  /// (is_gradient_flow() is false).
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
-  /// L^2 / (m_l K g H_l + D_l), H_l the layer's mean thickness (m_s and D_s at the mean h_b):
+  /// L^2 / (m_l K_l g H_l + D_l), H_l the layer's mean thickness (m_s and D_s at the mean h_b;
+  /// without the interface traction's extra spreading of the bottom layer, so an upper bound):
   /// the diffusive time of the layer linearised about flat, the scale on which it approaches
   /// its steady state. Infinite for an immobile layer.
   double relaxation_time(const Vector& h, Layer l) const;
@@ -132,7 +135,8 @@ public:
   /// 1e-12 the exponentially thin tails of a nearly absent layer (slope D/(m h) up to 1e10)
   /// made Newton fail and steps be rejected, the more the finer the mesh (docs/continuum.md).
   static constexpr double kLogFloor = 1e-6;
-  /// Potential difference, in units of K g d_s, below which the upwind switch is smoothed.
+  /// Potential difference, in units of K g d_s (the larger K_l), below which the upwind switch
+  /// is smoothed.
   static constexpr double kUpwindWidth = 1e-4;
 
 private:

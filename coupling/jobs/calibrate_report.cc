@@ -131,9 +131,13 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
   // K (the bed's and each layer's) only where every frequency measured it (runs made before
   // the stress diagnostic: the model's constant K applies).
   const bool with_k = std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
-    return std::isfinite(f.earth_pressure.value) && std::isfinite(f.earth_pressure_big.value) &&
-           std::isfinite(f.earth_pressure_small.value);
+    return std::isfinite(f.earth_pressure.value);
   });
+  const bool with_layer_k =
+      with_k && std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
+        return std::isfinite(f.earth_pressure_big.value) &&
+               std::isfinite(f.earth_pressure_small.value);
+      });
   // The overburden rate where every frequency has its cell (calibration/overburden fill).
   const bool with_overburden =
       !r.closures.empty() && std::all_of(r.closures.begin(), r.closures.end(), [](const auto& f) {
@@ -152,7 +156,8 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
     if (every(slope.cell)) slopes.push_back(slope);
   s << "frequency,wall_force_big,wall_force_small,mobility_big,mobility_small,diffusion_big,"
        "diffusion_small,pressure_factor,mobility_coupling"
-    << (with_k ? ",earth_pressure,earth_pressure_big,earth_pressure_small" : "")
+    << (with_k ? ",earth_pressure" : "")
+    << (with_layer_k ? ",earth_pressure_big,earth_pressure_small" : "")
     << (with_overburden ? ",small_overburden_rate" : "")
     << (with_overburden || with_thin ? ",overburden_reference_thickness" : "");
   for (const auto& slope : slopes) s << "," << slope.column;
@@ -163,8 +168,8 @@ std::string closures_csv(const CalibrationReport& r, std::vector<std::string>& w
         {"mobility_big", &f.mobility_big},       {"mobility_small", &f.mobility_small},
         {"diffusion_big", &f.diffusion_big},     {"diffusion_small", &f.diffusion_small},
         {"pressure_factor", &f.pressure_factor}, {"mobility_coupling", &f.mobility_coupling}};
-    if (with_k) {
-      closures.push_back({"earth_pressure", &f.earth_pressure});
+    if (with_k) closures.push_back({"earth_pressure", &f.earth_pressure});
+    if (with_layer_k) {
       closures.push_back({"earth_pressure_big", &f.earth_pressure_big});
       closures.push_back({"earth_pressure_small", &f.earth_pressure_small});
     }

@@ -163,6 +163,10 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
                      const continuum::ClosureValues& constants, unsigned long long seed) {
   const double density_ratio = constants.density_ratio;
   std::mt19937_64 rng(seed);
+  // Each layer's K from a stream of its own, so that a table with those columns draws every
+  // other closure as one without them does (they are used only with model/earth pressure =
+  // per layer).
+  std::mt19937_64 rng_layer_k(seed ^ 0x9e3779b97f4a7c15ULL);
   std::normal_distribution<double> z(0.0, 1.0);
   auto column = [](const ClosureRows& t, const std::string& name) {
     const auto it = std::find(t.columns.begin(), t.columns.end(), name);
@@ -172,8 +176,9 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
   for (std::size_t r = 0; r < t.rpm.size(); ++r) {
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
       double& v = t.values[r][c];
-      v += errors.values[r][c] * z(rng);
       const std::string& name = t.columns[c];
+      const bool layer_k = name == "earth_pressure_big" || name == "earth_pressure_small";
+      v += errors.values[r][c] * z(layer_k ? rng_layer_k : rng);
       if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
       // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
       if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);

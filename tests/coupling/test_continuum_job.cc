@@ -67,10 +67,22 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
   expect_clear_error(
       run({"model/earth pressure=per layer", "closures/earth pressure big=1.2"}, "per_layer"),
-      {"model/earth pressure", "earth pressure small", "0"});
+      {"model/earth pressure", "earth pressure small = 0 "});
+  expect_clear_error(
+      run({"model/earth pressure=per layer", "closures/earth pressure big=2",
+           "closures/earth pressure small=1"},
+          "per_layer_inverted"),
+      {"model/earth pressure", "earth pressure small = 1 ", "big = 2 ", "K_s >= K_b"});
   // 100000 cells x 2 sections (the default experiment) x 2^4 = 3.2 million > 2 million.
   expect_clear_error(run({"model/cells per section=100000", "model/refinements=4"}, "huge"),
                      {"model/refinements", "3200000", "2000000"});
+}
+
+// With the common K the per-layer K are not used: values that `per layer` refuses run.
+TEST(ContinuumJob, TheCommonEarthPressureIgnoresThePerLayerOnes) {
+  const Outcome o =
+      run({"closures/earth pressure big=2", "closures/earth pressure small=1"}, "common_ignores");
+  EXPECT_EQ(o.code, 0) << o.err;
 }
 
 TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {

@@ -318,5 +318,34 @@ TEST(SweepJob, GivesPredictsAnswerAtTheCalibratedDesignAndListsWhatItCannotRun) 
   EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
+// model/earth pressure = per layer takes each layer's K from the family tables: a table with
+// the two columns runs, one without them is refused before anything is written.
+TEST(SweepJob, PerLayerEarthPressureComesFromTheTables) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_per_layer";
+  fs::remove_all(dir);
+  const fs::path bare = calibration_at(dir / "bare", 60, 1),
+                 with_k = calibration_at(dir / "k", 60, 1);
+  {
+    std::ifstream in(with_k);
+    std::stringstream out;
+    std::string line;
+    for (bool header = true; std::getline(in, line); header = false)
+      out << line << (header ? ",earth_pressure_big,earth_pressure_small" : ",1.1,2.5") << "\n";
+    in.close();
+    std::ofstream(with_k) << out.str();
+  }
+  auto sweep = [&](const fs::path& table, const fs::path& out) {
+    SweepJob job;
+    return testing::run_job_quietly(job,
+                                    {"closures/table file=" + table.string(), "time/end time=20000",
+                                     "sweep/frequencies=95, 105", "model/earth pressure=per layer"},
+                                    out);
+  };
+  EXPECT_EQ(sweep(bare, dir / "refused"), 2);
+  EXPECT_FALSE(fs::exists(dir / "refused"));
+  ASSERT_EQ(sweep(with_k, dir / "ran"), 0);
+  EXPECT_EQ(lines(dir / "ran" / "sweep.csv").size(), 3u);
+}
+
 } // namespace
 } // namespace ratchet
