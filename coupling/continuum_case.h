@@ -26,7 +26,7 @@ struct ContinuumModelParameters {
   /// own K_l (closures earth_pressure_big, earth_pressure_small)
   std::string earth_pressure = "common";
   /// The closures as this model uses them: with `common` the per-layer K are dropped. Throws
-  /// std::invalid_argument naming model/earth pressure when `per layer` finds no K_l.
+  /// std::invalid_argument naming model/earth pressure when `per layer` finds no K_l, or K_s < K_b.
   continuum::ClosureValues applied_to(continuum::ClosureValues c) const;
   void declare(ParameterRegistry& r);
   /// Cells of the whole mesh: cells per section x sections x 2^refinements.

@@ -167,7 +167,8 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
   // other closure as one without them does (they are used only with model/earth pressure =
   // per layer).
   std::mt19937_64 rng_layer_k(seed ^ 0x9e3779b97f4a7c15ULL);
-  std::normal_distribution<double> z(0.0, 1.0);
+  // (each stream its own distribution: a normal distribution keeps the spare of each pair)
+  std::normal_distribution<double> z(0.0, 1.0), z_layer_k(0.0, 1.0);
   auto column = [](const ClosureRows& t, const std::string& name) {
     const auto it = std::find(t.columns.begin(), t.columns.end(), name);
     return it == t.columns.end() ? -1 : static_cast<int>(it - t.columns.begin());
@@ -178,7 +179,7 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
       double& v = t.values[r][c];
       const std::string& name = t.columns[c];
       const bool layer_k = name == "earth_pressure_big" || name == "earth_pressure_small";
-      v += errors.values[r][c] * z(layer_k ? rng_layer_k : rng);
+      v += errors.values[r][c] * (layer_k ? z_layer_k(rng_layer_k) : z(rng));
       if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
       // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
       if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);

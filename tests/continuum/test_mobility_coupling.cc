@@ -90,7 +90,10 @@ TEST(MobilityCoupling, CrossMobilitiesAreReciprocalAndThePushGivesTheFreeDrift) 
 // |f'''| <= 2 D/(m h^3) ~ 1e3 for h >= 0.05, both are below 1e-8 of the largest entry.
 // The overburden factor exp(-beta (h_b - h_ref)) adds terms of the same size for |beta| <= 2;
 // pushes that depend on h_b (slopes of the default scene's size, 0.05 g/d_s, on both sides of
-// h_ref) add terms linear in h, exact under central differences.
+// h_ref) add terms linear in h, exact under central differences. The interface traction of
+// K_b != K_s, (K_s - K_b) r H_b ln h_s, has third derivatives up to 2 (K_s - K_b) r H_b / h^3,
+// about 6e4 for the cases below (K_s - K_b <= 2.4, h in [0.05, 1.5]): delta^2 f'''/6 ~ 1e-8,
+// below the bound 1e-8 max |J| (max |J| is about 14 there).
 TEST(MobilityCoupling, JacobianMatchesFiniteDifferences) {
   struct Case {
     double chi, beta, push_slope;

@@ -63,6 +63,32 @@ TEST(Prediction, ResamplesDrawWithinTheErrorsAndStayPhysical) {
   EXPECT_NEAR(std::sqrt(sum2 / draws), 0.01, 4 * 0.01 / std::sqrt(2.0 * draws));
 }
 
+// Each layer's K is drawn from a stream of its own: a table that has those columns draws
+// every other closure exactly as the same table without them (so adding the columns to a
+// calibration does not move the common-K model's uncertainty band).
+TEST(Prediction, EachLayersKDrawsLeaveTheOtherClosuresAsTheyWere) {
+  const ClosureRows t = small_table();
+  ClosureRows e = t;
+  e.values = {{0.01, 0.05, 0.05}, {0.01, 0.05, 0.05}};
+  ClosureRows tk = t, ek = e;
+  tk.columns.insert(tk.columns.begin() + 1, {"earth_pressure_big", "earth_pressure_small"});
+  ek.columns = tk.columns;
+  for (std::size_t r = 0; r < t.values.size(); ++r) {
+    tk.values[r].insert(tk.values[r].begin() + 1, {1.2, 3.0});
+    ek.values[r].insert(ek.values[r].begin() + 1, {0.1, 0.2});
+  }
+  for (unsigned long long seed : {1ULL, 7ULL, 12345ULL}) {
+    const ClosureRows a = resample(t, e, continuum::ClosureValues{}, seed);
+    const ClosureRows b = resample(tk, ek, continuum::ClosureValues{}, seed);
+    for (std::size_t r = 0; r < a.values.size(); ++r) {
+      EXPECT_EQ(b.values[r][0], a.values[r][0]);
+      EXPECT_EQ(b.values[r][3], a.values[r][1]);
+      EXPECT_EQ(b.values[r][4], a.values[r][2]);
+      EXPECT_NE(b.values[r][1], tk.values[r][1]); // the K_l are drawn too
+    }
+  }
+}
+
 TEST(Prediction, ResamplesWithFreeDriftErrorsKeepTheFreeDriftWhereItsErrorIsZero) {
   // Drawing (c, M) instead of (f, M): with no error on the free drifts c = M f, every draw's
   // push reproduces them with the drawn matrix, M' f' = c, coupled (chi != 0) or not. The
