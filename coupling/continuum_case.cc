@@ -44,21 +44,18 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
 continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::ClosureValues c) const {
   if (earth_pressure == "common") {
     c.earth_pressure_big = c.earth_pressure_small = 0;
-  } else if (!(c.earth_pressure_big > 0 && c.earth_pressure_small > 0)) {
-    throw std::invalid_argument(
-        "model/earth pressure = per layer needs each layer's K: closures/earth pressure big = " +
-        format_number(c.earth_pressure_big) +
-        " and earth pressure small = " + format_number(c.earth_pressure_small) +
-        " (allowed: (0, 100]; a table gives them as columns earth_pressure_big, "
-        "earth_pressure_small)");
-  } else if (c.earth_pressure_small < c.earth_pressure_big) {
-    throw std::invalid_argument(
-        "model/earth pressure = per layer: closures/earth pressure small = " +
-        format_number(c.earth_pressure_small) +
-        " is below earth pressure big = " + format_number(c.earth_pressure_big) +
-        " (allowed: K_s >= K_b; below, the interface traction makes the bottom layer "
-        "anti-diffusive, an ill-posed model)");
+    return c;
   }
+  const std::string given = "closures/earth pressure big = " + format_number(c.earth_pressure_big) +
+                            " and earth pressure small = " + format_number(c.earth_pressure_small);
+  if (!(c.earth_pressure_big > 0 && c.earth_pressure_small > 0))
+    throw std::invalid_argument("model/earth pressure = per layer needs each layer's K: " + given +
+                                " (allowed: (0, 100]; a table gives them as columns "
+                                "earth_pressure_big, earth_pressure_small)");
+  if (c.earth_pressure_small < c.earth_pressure_big)
+    throw std::invalid_argument("model/earth pressure = per layer: " + given +
+                                " (allowed: K_s >= K_b; below, the interface traction makes the "
+                                "bottom layer anti-diffusive, an ill-posed model)");
   return c;
 }
 
