@@ -28,6 +28,7 @@ add_library(ratchet_coupling
   sweep/calibration_coverage.cc
   sweep/design_space.cc
   sweep/paper_findings.cc
+  verification/dem_side.cc
   verification/verification.cc
 )
 ratchet_use_dealii(ratchet_coupling)

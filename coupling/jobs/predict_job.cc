@@ -59,19 +59,26 @@ bool same_value(const std::string& a, const std::string& b) {
 
 } // namespace
 
-void PredictJob::check_scene(const std::string& path) const {
+std::string PredictJob::scene_differences(const std::map<std::string, std::string>& values,
+                                          const std::string& there) const {
   const auto mine = definition_values(definition());
   std::string differences;
   int shown = 0;
-  for (const auto& [name, value] : calibration_parameters(path)) {
+  for (const auto& [name, value] : values) {
     const bool scene_parameter = name.rfind("channel/", 0) == 0 || name.rfind("grains/", 0) == 0 ||
                                  name == "shaking/amplitude" ||
                                  name == "shaking/small grain diameter";
     const auto it = mine.find(name);
     if (scene_parameter && it != mine.end() && !same_value(it->second, value) && shown++ < 3)
       differences += (differences.empty() ? "" : "; ") + name + " is " + it->second + " here, " +
-                     value + " in the calibration";
+                     value + " " + there;
   }
+  return differences;
+}
+
+void PredictJob::check_scene(const std::string& path) const {
+  const std::string differences =
+      scene_differences(calibration_parameters(path), "in the calibration");
   if (!differences.empty())
     throw ParameterError("closures/table file = " + table_path_ +
                          " was calibrated for another scene (" + path + "): " + differences +

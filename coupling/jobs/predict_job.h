@@ -39,6 +39,10 @@ protected:
   /// Every parameter of a calibration's parameters.prm (defaults for what it does not set),
   /// as name -> value. Throws ParameterError when it cannot be read.
   static std::map<std::string, std::string> calibration_parameters(const std::string& path);
+  /// The scene parameters (channel, grains, the drive's amplitude and d_s) of `values` that
+  /// differ from this job's, "name is A here, B <there>; ...", at most three; empty: none.
+  std::string scene_differences(const std::map<std::string, std::string>& values,
+                                const std::string& there) const;
 
 private:
   /// The calibration's scene (parameters.prm beside the table) against this case: the channel,

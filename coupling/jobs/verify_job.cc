@@ -34,6 +34,14 @@ std::string VerifyJob::prepare(const std::string& case_dir, bool resuming) {
                          "parameters.prm of its calibration beside it (" +
                          prm.string() + ")");
   scene_ = calibration_parameters(prm.string());
+  if (!verification_.dem_reference.empty()) {
+    reference_ = read_reference();
+    char text[240];
+    std::snprintf(text, sizeof text, "; DEM: read back from %s (%d seed(s), %g cycles, k_n = %g)",
+                  verification_.dem_reference.c_str(), verification_.seeds,
+                  prediction().observation_cycles, normal_stiffness_);
+    return predicted + text;
+  }
   const double k = verification_.normal_stiffness;
   if (k > 0 && k < 100)
     throw ParameterError("verification/normal stiffness = " + format_number(k) +
@@ -78,12 +86,75 @@ std::string number(double v) {
 }
 } // namespace
 
+DemSide VerifyJob::read_reference() {
+  const std::string dir = verification_.dem_reference; // a copy: verification_ is replaced
+  const std::string what = "verification/dem reference = " + dir;
+  if (!fs::is_directory(dir)) throw ParameterError(what + ": there is no such folder");
+  io::Json summary;
+  try {
+    summary = io::read_json((fs::path(dir) / "summary.json").string());
+  } catch (const std::exception& e) {
+    throw ParameterError(what + ": " + e.what());
+  }
+  if (!summary.is_object() || !summary.contains("verification") ||
+      !summary["verification"].is_object() || summary.value("status", "") != "completed")
+    throw ParameterError(what +
+                         ": not the folder of a completed 'ratchet verify' (its summary.json has "
+                         "no verification)");
+  // Its parameters, read as this job reads its own: the scene and the observation time must
+  // be this verification's; its DEM settings become this one's.
+  io::ParameterFile file;
+  VerifyJob reference;
+  reference.declare(file);
+  const std::string prm = (fs::path(dir) / "parameters.prm").string();
+  try {
+    file.parse_file(prm);
+  } catch (const std::exception& e) {
+    throw ParameterError(what + ": its parameters.prm cannot be read: " + e.what());
+  }
+  std::map<std::string, std::string> values;
+  for (const auto& [name, value] : file.values()) values[name] = value;
+  const std::string differences = scene_differences(values, "in the reference");
+  if (!differences.empty()) throw ParameterError(what + " verifies another scene: " + differences);
+  if (reference.prediction().observation_cycles != prediction().observation_cycles)
+    throw ParameterError(
+        "prediction/observation cycles = " + format_number(prediction().observation_cycles) + ": " +
+        what + " compares at " + format_number(reference.prediction().observation_cycles) +
+        " cycles (allowed: that)");
+  const std::string cache = verification_.cache_directory;
+  verification_ = reference.verification_;
+  verification_.dem_reference = dir;
+  verification_.cache_directory = cache;
+  const io::Json& settings = summary["verification"];
+  normal_stiffness_ = settings.value("normal_stiffness", NAN);
+  steps_per_collision_ = settings.value("steps_per_collision", 0);
+  DemSide side;
+  try {
+    side = read_dem_side(dir);
+  } catch (const std::runtime_error& e) {
+    throw ParameterError(what + ": " + e.what());
+  }
+  // The profiles are compared node by node: the reference's must be at the model's nodes.
+  const std::size_t nodes = continuum_case().cells() + 1;
+  for (double n : frequencies()) {
+    const DemFrequency* f = side.find(n);
+    if (!f)
+      throw ParameterError(what + " has no DEM at " + format_number(n) +
+                           " rpm (sweep/frequencies, or the table's, must be among its own)");
+    if (!f->y.empty() && f->y.size() != nodes)
+      throw ParameterError(what + ": its profiles at " + format_number(n) + " rpm are at " +
+                           std::to_string(f->y.size()) + " nodes, the model has " +
+                           std::to_string(nodes) + " (model/cells per section differs)");
+  }
+  return side;
+}
+
 int VerifyJob::agree(int code) {
   return ranks::max(code);
 }
 
 Status VerifyJob::compute(const JobOptions& opt) {
-  run_dem(opt);
+  if (verification_.dem_reference.empty()) run_dem(opt);
   return Status::completed;
 }
 
@@ -172,7 +243,81 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   return runs;
 }
 
-std::string VerifyJob::history_csv(const std::vector<FullRun>& runs) const {
+DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
+  const double cycles = prediction().observation_cycles;
+  const int whole = static_cast<int>(std::floor(cycles + 1e-9));
+  DemSide side;
+  for (std::size_t i = 0; i < frequencies().size(); ++i) {
+    DemFrequency f;
+    f.rpm = frequencies()[i];
+    Experiment e = continuum_case().experiment;
+    e.shaking.frequency_rpm = f.rpm;
+    const LayerProfile& model = nominal_.points[i].observed_profile;
+    std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa, between, within;
+    std::vector<dem::LayerProfile> profiles;
+    for (FullRun& r : runs) {
+      if (r.rpm != f.rpm) continue;
+      sigma.push_back(r.sigma);
+      small_centroid.push_back(r.small_centroid);
+      big_centroid.push_back(r.big_centroid);
+      gradient.push_back(r.pressure.gradient);
+      kappa.push_back(r.pressure.kappa);
+      // A cached run longer than the observation time (the cache reuses it) has its final
+      // checkpoint elsewhere: its sigma_s still counts, its profile and split are left out.
+      const std::string checkpoint = (r.run.dir / "checkpoint.bin").string();
+      try {
+        r.split = final_separation_split(checkpoint, e, cycles);
+        between.push_back(r.split.between);
+        within.push_back(r.split.within);
+        if (!model.y.empty())
+          profiles.push_back(final_layer_profile(checkpoint, e, model.y,
+                                                 verification_.profile_kernel_width, cycles));
+      } catch (const std::runtime_error& x) {
+        std::fprintf(stderr, "ratchet: note: no layer profile of the run at %g rpm, seed %d: %s\n",
+                     r.rpm, r.seed, printable_line(x.what()).c_str());
+      }
+    }
+    f.sigma = seed_statistics(sigma);
+    f.small_centroid = seed_statistics(small_centroid);
+    f.big_centroid = seed_statistics(big_centroid);
+    f.pressure_gradient = seed_statistics(gradient);
+    f.kappa = seed_statistics(kappa);
+    f.between = seed_statistics(between);
+    f.within = seed_statistics(within);
+    for (int k = 1; k <= whole; ++k) {
+      std::vector<double> cycle;
+      for (const FullRun& r : runs)
+        if (r.rpm == f.rpm) cycle.push_back(r.series.window_mean("sigma_s", k - 1 + 1e-6, k));
+      const SeedStatistics st = seed_statistics(cycle);
+      f.history_mean.push_back(st.mean);
+      f.history_error.push_back(st.error);
+    }
+    f.y = model.y;
+    for (std::size_t k = 0; k < model.y.size(); ++k) {
+      std::vector<double> big, small, local_big, local_small;
+      for (const auto& d : profiles) {
+        big.push_back(d.line_big[k] / model.width[k]);
+        small.push_back(d.line_small[k] / model.width[k]);
+        local_big.push_back(d.h_big[k]);
+        local_small.push_back(d.h_small[k]);
+      }
+      const SeedStatistics b = seed_statistics(big), m = seed_statistics(small);
+      f.h_big.push_back(b.mean);
+      f.h_big_error.push_back(b.error);
+      f.h_small.push_back(m.mean);
+      f.h_small_error.push_back(m.error);
+      f.local_h_big.push_back(seed_statistics(local_big).mean);
+      f.local_h_small.push_back(seed_statistics(local_small).mean);
+    }
+    side.frequencies.push_back(std::move(f));
+  }
+  for (const FullRun& r : runs)
+    side.runs.push_back({r.rpm, r.seed, r.sigma, r.run.source, r.run.recorded_seconds,
+                         r.run.cycles_run, r.run.key, r.pressure.gradient, r.pressure.kappa});
+  return side;
+}
+
+std::string VerifyJob::history_csv(const DemSide& dem) const {
   // sigma_s(t), cycle by cycle: the seeds' mean of each cycle's mean (DEM) and the model's
   // value at the cycle's end, from a model run with one output per cycle.
   const double cycles = prediction().observation_cycles;
@@ -194,58 +339,45 @@ std::string VerifyJob::history_csv(const std::vector<FullRun>& runs) const {
         if (k >= 0 && k <= whole) model[k] = sample.diagnostics.segregation_index;
       }
     }
+    const DemFrequency& f = *dem.find(n);
     for (int k = 1; k <= whole; ++k) {
-      std::vector<double> dem;
-      for (const auto& r : runs)
-        if (r.rpm == n) dem.push_back(r.series.window_mean("sigma_s", k - 1 + 1e-6, k));
-      const SeedStatistics st = seed_statistics(dem);
-      s << number(n) << "," << k << "," << number(model[k]) << "," << number(st.mean) << ","
-        << number(st.error) << "\n";
+      const bool known = static_cast<std::size_t>(k) <= f.history_mean.size();
+      s << number(n) << "," << k << "," << number(model[k]) << ","
+        << number(known ? f.history_mean[k - 1] : NAN) << ","
+        << number(known ? f.history_error[k - 1] : NAN) << "\n";
     }
   }
   return s.str();
 }
 
-std::string VerifyJob::profiles_csv(const std::vector<FullRun>& runs, std::vector<double>& rms_big,
+std::string VerifyJob::profiles_csv(const DemSide& dem, std::vector<double>& rms_big,
                                     std::vector<double>& rms_small) const {
   std::ostringstream s;
   s << "frequency,y,width,model_h_big,model_h_small,dem_h_big,dem_h_big_error,dem_h_small,"
        "dem_h_small_error,dem_local_h_big,dem_local_h_small\n";
   for (const PredictedPoint& p : nominal_.points) {
-    Experiment e = continuum_case().experiment;
-    e.shaking.frequency_rpm = p.rpm;
     const LayerProfile& model = p.observed_profile;
-    std::vector<dem::LayerProfile> dem;
-    for (const auto& r : runs) {
-      if (r.rpm != p.rpm || model.y.empty()) continue;
-      // A cached run longer than the observation time (the cache reuses it) has its final
-      // checkpoint elsewhere: its sigma_s still counts, its profile is left out.
-      try {
-        dem.push_back(final_layer_profile((r.run.dir / "checkpoint.bin").string(), e, model.y,
-                                          verification_.profile_kernel_width,
-                                          prediction().observation_cycles));
-      } catch (const std::runtime_error& x) {
-        std::fprintf(stderr, "ratchet: note: no layer profile of the run at %g rpm, seed %d: %s\n",
-                     r.rpm, r.seed, printable_line(x.what()).c_str());
-      }
-    }
+    const DemFrequency& f = *dem.find(p.rpm);
+    const bool known = !f.y.empty();
+    // A reference's nodes are the model's to the 8 digits its CSV holds.
+    if (known && f.y.size() != model.y.size())
+      throw std::runtime_error("the DEM profiles at " + format_number(p.rpm) + " rpm have " +
+                               std::to_string(f.y.size()) + " nodes, the model's " +
+                               std::to_string(model.y.size()));
     double sum_big = 0, sum_small = 0;
     for (std::size_t k = 0; k < model.y.size(); ++k) {
-      std::vector<double> big, small, local_big, local_small;
-      for (const auto& d : dem) {
-        big.push_back(d.line_big[k] / model.width[k]);
-        small.push_back(d.line_small[k] / model.width[k]);
-        local_big.push_back(d.h_big[k]);
-        local_small.push_back(d.h_small[k]);
-      }
-      const SeedStatistics b = seed_statistics(big), m = seed_statistics(small);
-      sum_big += std::pow(model.h_big[k] - b.mean, 2);
-      sum_small += std::pow(model.h_small[k] - m.mean, 2);
+      if (known && std::abs(f.y[k] - model.y[k]) > 1e-7 * (1 + std::abs(model.y[k])))
+        throw std::runtime_error("the DEM profile at " + format_number(p.rpm) + " rpm has node " +
+                                 std::to_string(k) + " at y = " + format_number(f.y[k]) +
+                                 ", the model's at " + format_number(model.y[k]));
+      auto at = [&](const std::vector<double>& v) { return known ? v[k] : NAN; };
+      sum_big += std::pow(model.h_big[k] - at(f.h_big), 2);
+      sum_small += std::pow(model.h_small[k] - at(f.h_small), 2);
       s << number(p.rpm) << "," << number(model.y[k]) << "," << number(model.width[k]) << ","
-        << number(model.h_big[k]) << "," << number(model.h_small[k]) << "," << number(b.mean) << ","
-        << number(b.error) << "," << number(m.mean) << "," << number(m.error) << ","
-        << number(seed_statistics(local_big).mean) << ","
-        << number(seed_statistics(local_small).mean) << "\n";
+        << number(model.h_big[k]) << "," << number(model.h_small[k]) << "," << number(at(f.h_big))
+        << "," << number(at(f.h_big_error)) << "," << number(at(f.h_small)) << ","
+        << number(at(f.h_small_error)) << "," << number(at(f.local_h_big)) << ","
+        << number(at(f.local_h_small)) << "\n";
     }
     const double n = static_cast<double>(model.y.size());
     rms_big.push_back(n > 0 ? std::sqrt(sum_big / n) : NAN);
@@ -274,23 +406,19 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   const double cycles = prediction().observation_cycles;
   const std::vector<double>& rpm = frequencies();
   const int seeds = verification_.seeds;
-  std::vector<FullRun> runs = run_dem(opt);
+  const bool referenced = !verification_.dem_reference.empty();
+  DemSide dem;
+  if (referenced) {
+    dem = reference_;
+  } else {
+    std::vector<FullRun> runs = run_dem(opt);
+    dem = measured_dem_side(runs);
+  }
   int ran = 0;
-  for (const auto& r : runs) ran += r.run.source != "cached";
+  for (const auto& r : dem.runs) ran += r.source == "ran" || r.source == "extended";
 
   std::vector<double> rms_big, rms_small;
-  const std::string profiles = profiles_csv(runs, rms_big, rms_small);
-  // The separation between and within sections: DEM's from each run's final checkpoint (a
-  // cached longer run has none at the observation time), the model's from its profile.
-  for (auto& r : runs) {
-    Experiment e = continuum_case().experiment;
-    e.shaking.frequency_rpm = r.rpm;
-    try {
-      r.split = final_separation_split((r.run.dir / "checkpoint.bin").string(), e, cycles);
-    } catch (const std::exception&) {
-      // profiles_csv has said so already
-    }
-  }
+  const std::string profiles = profiles_csv(dem, rms_big, rms_small);
   const double section_length =
       dem::ChannelGeometry(continuum_case().experiment.channel).section_length();
 
@@ -309,23 +437,10 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   int compared = 0; ///< frequencies with a z (a scatter to compare within)
   int direction_agrees = 0;
   for (std::size_t i = 0; i < rpm.size(); ++i) {
-    std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa, between, within;
-    for (const auto& r : runs)
-      if (r.rpm == rpm[i]) {
-        if (std::isfinite(r.split.between)) {
-          between.push_back(r.split.between);
-          within.push_back(r.split.within);
-        }
-        sigma.push_back(r.sigma);
-        small_centroid.push_back(r.small_centroid);
-        big_centroid.push_back(r.big_centroid);
-        gradient.push_back(r.pressure.gradient);
-        kappa.push_back(r.pressure.kappa);
-      }
-    const SeedStatistics s = seed_statistics(sigma);
-    const SeedStatistics pg = seed_statistics(gradient), pk = seed_statistics(kappa);
-    const SeedStatistics ys = seed_statistics(small_centroid), yb = seed_statistics(big_centroid);
-    const SeedStatistics sb = seed_statistics(between), sw = seed_statistics(within);
+    const DemFrequency& f = *dem.find(rpm[i]);
+    const SeedStatistics &s = f.sigma, &pg = f.pressure_gradient, &pk = f.kappa;
+    const SeedStatistics &ys = f.small_centroid, &yb = f.big_centroid;
+    const SeedStatistics &sb = f.between, &sw = f.within;
     const LayerProfile& profile = nominal_.points[i].observed_profile;
     const SeparationSplit model_split = profile_separation_split(profile, section_length);
     const double model = nominal_.points[i].sigma_observed;
@@ -360,16 +475,15 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
   }
   runs_csv << "frequency,seed,sigma_s,source,seconds,cycles_run,key,pressure_gradient,kappa\n";
   double dem_seconds = 0;
-  for (const auto& r : runs) {
-    const double seconds = r.run.recorded_seconds; // also a cached run's cost
-    dem_seconds += seconds;
-    runs_csv << number(r.rpm) << "," << r.seed << "," << number(r.sigma) << "," << r.run.source
-             << "," << number(seconds) << "," << number(r.run.cycles_run) << "," << r.run.key << ","
-             << number(r.pressure.gradient) << "," << number(r.pressure.kappa) << "\n";
+  for (const auto& r : dem.runs) {
+    dem_seconds += r.seconds; // also a cached run's cost
+    runs_csv << number(r.rpm) << "," << r.seed << "," << number(r.sigma) << "," << r.source << ","
+             << number(r.seconds) << "," << number(r.cycles_run) << "," << r.key << ","
+             << number(r.pressure_gradient) << "," << number(r.kappa) << "\n";
   }
   out.write("verification.csv", csv.str());
   out.write("verification_runs.csv", runs_csv.str());
-  out.write("history.csv", history_csv(runs));
+  out.write("history.csv", history_csv(dem));
   out.write("profiles.csv", profiles);
 
   double rms = 0;
@@ -396,6 +510,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"averaging_cycles", verification_.averaging_cycles},
                        {"pressure", verification_.pressure},
                        {"cache_directory", verification_.cache_directory},
+                       {"dem_reference", verification_.dem_reference},
                        {"optimal_frequency_dem", dem_best},
                        {"optimal_frequency_model", nominal_.best_observed},
                        {"rms_difference", rms},
@@ -407,7 +522,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"speedup", nominal_seconds_ > 0 ? dem_seconds / nominal_seconds_ : NAN},
                        {"calibration_seconds", calibration_seconds},
                        {"model_cost_fraction", model_cost_fraction},
-                       {"runs", {{"total", runs.size()}, {"ran", ran}}},
+                       {"runs", {{"total", dem.runs.size()}, {"ran", ran}}},
                        {"ranks", ranks::size()}};
   j["files"] = {"prediction.csv", "resamples/",   "verification.csv", "verification_runs.csv",
                 "history.csv",    "profiles.csv", "report.md"};
@@ -420,9 +535,12 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     const double dn = std::abs(dem_best - nominal_.best_observed);
     std::ostringstream md;
     md << "# Calibrated model against full DEM\n\n"
-       << "Closure table `" << table_path() << "`; full DEM of its calibrated scene, " << seeds
-       << " seed(s) per frequency, k_n = " << number(normal_stiffness_) << ", dt = t_c/"
-       << steps_per_collision_ << ", compared at " << number(cycles)
+       << "Closure table `" << table_path() << "`; full DEM of its calibrated scene"
+       << (referenced
+               ? " (read back from the verification in `" + verification_.dem_reference + "`)"
+               : std::string())
+       << ", " << seeds << " seed(s) per frequency, k_n = " << number(normal_stiffness_)
+       << ", dt = t_c/" << steps_per_collision_ << ", compared at " << number(cycles)
        << " cycles (sigma_s averaged over the last " << number(verification_.averaging_cycles)
        << " cycle(s)). Figures: `cases/plot_verification.py` draws verification.png and "
           "history.png here.\n\n"

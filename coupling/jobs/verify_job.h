@@ -4,11 +4,13 @@
 // full DEM of the calibrated scene at the same frequencies, several seeds each, at the
 // observation time: verification.csv (DEM mean and scatter beside the model's value and band),
 // verification_runs.csv, history.csv (sigma_s(t) of both), and the comparison in summary.json. The
-// full runs are cached like the calibration's, so a rerun or a killed verification continues.
+// full runs are cached like the calibration's, so a rerun or a killed verification continues;
+// or their DEM side is read back from an earlier verification (verification/dem reference).
 
 #include "coupling/calibration/calibration_point.h"
 #include "coupling/jobs/cached_dem_run.h"
 #include "coupling/jobs/predict_job.h"
+#include "coupling/verification/dem_side.h"
 #include "coupling/verification/verification.h"
 
 #include <string>
@@ -39,20 +41,29 @@ private:
   /// others' read from the cache). Progress lines on rank 0.
   std::vector<FullRun> run_dem(const JobOptions& options);
   std::vector<FullRun> run_dem_on_ranks(const JobOptions& options);
+  /// The DEM side of the comparison from the full runs: the seeds' statistics per frequency,
+  /// sigma_s(t) cycle by cycle, and the profiles of each run's final checkpoint coarse-grained
+  /// at the model's nodes (its grain volume per length over the model's width, the model's own
+  /// definition of h; and the DEM's local thickness, volume over the kernel-weighted base area).
+  DemSide measured_dem_side(std::vector<FullRun>& runs) const;
   /// history.csv: sigma_s(t) per frequency, cycle by cycle, model against the seeds' mean.
-  std::string history_csv(const std::vector<FullRun>& runs) const;
+  std::string history_csv(const DemSide& dem) const;
   /// profiles.csv: h_b(y), h_s(y) per frequency at the observation time, the model's against
-  /// the seeds' mean (each run's final checkpoint, coarse-grained at the model's nodes: its
-  /// grain volume per length over the model's width, the model's own definition of h; and the
-  /// DEM's local thickness, volume over the kernel-weighted base area), and
-  /// each frequency's rms difference per layer [d_s] (NaN where there is no profile).
-  std::string profiles_csv(const std::vector<FullRun>& runs, std::vector<double>& rms_big,
+  /// the seeds' mean, and each frequency's rms difference per layer [d_s] (NaN where there is
+  /// no profile).
+  std::string profiles_csv(const DemSide& dem, std::vector<double>& rms_big,
                            std::vector<double>& rms_small) const;
+  /// The reference's DEM side (verification/dem reference), checked against this
+  /// verification: its scene, observation time, averaging and frequencies. Throws
+  /// ParameterError naming the parameter and what differs.
+  DemSide read_reference();
 
   VerificationParameters verification_;
   ParameterValues scene_; ///< the calibration's parameters.prm
   double normal_stiffness_ = 0;
   int steps_per_collision_ = 0;
+  DemSide reference_;           ///< read in prepare() when there is a reference
+  io::Json reference_settings_; ///< the reference's summary.json "verification"
 };
 
 } // namespace ratchet

@@ -40,6 +40,14 @@ void VerificationParameters::declare(ParameterRegistry& r) {
   r.add_text("cache directory", cache_directory,
              "Folder of the full runs, one per frequency and seed, named by a hash of its "
              "parameters: a rerun finds them, a killed verification continues them.");
+  r.add_text("dem reference", dem_reference,
+             "Folder of an earlier 'ratchet verify' of the same scene (its verification.csv, "
+             "verification_runs.csv, history.csv, profiles.csv, summary.json and "
+             "parameters.prm): its DEM side is read back instead of running or reading the full "
+             "runs, so that a changed model (closures, model/ options) is checked against the "
+             "same DEM in seconds. It must hold every frequency compared, at the same "
+             "prediction/observation cycles and model nodes; the other settings of this section "
+             "are then the reference's. Empty: the full runs.");
 }
 
 namespace {

@@ -26,6 +26,7 @@ struct VerificationParameters {
   bool pressure = false;           ///< the full runs measure P' and kappa (diagnostics/pressure)
   double pressure_averaging_cycles = 20; ///< P', kappa averaged over the last this many cycles
   std::string cache_directory = "ratchet-verification-cache";
+  std::string dem_reference; ///< an earlier verification's folder; empty: the full runs
   void declare(ParameterRegistry& r);
 };
 

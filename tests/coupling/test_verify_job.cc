@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // `ratchet verify`: the seeds' statistics and the final sigma_s of a run, and the job on a
 // small scene: the DEM mean is that of its runs, a rerun finds every run in the cache and
-// gives the same table, and a table without its calibration's scene is a parameter error.
+// gives the same table, the DEM side read back from a verification gives its comparison
+// again, and a table without its calibration's scene is a parameter error.
 #include "coupling/io/json.h"
 #include "coupling/jobs/verify_job.h"
 #include "coupling/verification/verification.h"
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace ratchet {
@@ -234,6 +236,72 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   EXPECT_EQ(testing::read_text(dir / "again" / "verification.csv"), first);
   const io::Json again = io::read_json((dir / "again" / "summary.json").string());
   EXPECT_EQ(again["verification"]["runs"]["ran"].get<int>(), 0);
+
+  // The DEM side read back from the first verification (verification/dem reference) gives
+  // its comparison again without the runs. Its DEM numbers pass once more through the CSVs'
+  // 8 significant digits, which reprint as they were: every cell is the first's, except those
+  // that subtract the DEM from the model (difference, z, the profiles' rms), which agree to
+  // 1e-6 (1 + |x|) (a 5e-9 relative change of the DEM mean over a scatter of 1e-2 or more).
+  std::vector<std::string> referenced = o;
+  referenced.push_back("verification/dem reference=" + (dir / "out").string());
+  referenced.push_back("verification/cache directory=" + (dir / "no-cache").string());
+  ASSERT_EQ(verify(referenced, dir / "referenced"), 0);
+  EXPECT_FALSE(fs::exists(dir / "no-cache"));
+  auto same_cells = [&](const std::string& file, const std::set<std::string>& close,
+                        const std::set<std::string>& skipped) {
+    std::istringstream a(testing::read_text(dir / "out" / file)),
+        b(testing::read_text(dir / "referenced" / file));
+    std::string line_a, line_b;
+    ASSERT_TRUE(std::getline(a, line_a) && std::getline(b, line_b));
+    ASSERT_EQ(line_a, line_b) << file;
+    const auto header = cells(line_a);
+    int lines = 0;
+    while (std::getline(a, line_a)) {
+      ASSERT_TRUE(std::getline(b, line_b)) << file << " has fewer lines";
+      const auto x = cells(line_a), y = cells(line_b);
+      ASSERT_EQ(x.size(), y.size()) << file;
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        if (skipped.count(header[k])) continue;
+        if (close.count(header[k]) && x[k] != "nan")
+          EXPECT_NEAR(std::stod(y[k]), std::stod(x[k]), 1e-6 * (1 + std::abs(std::stod(x[k]))))
+              << file << ", " << header[k];
+        else
+          EXPECT_EQ(y[k], x[k]) << file << ", " << header[k] << ": " << line_a;
+      }
+      ++lines;
+    }
+    EXPECT_FALSE(std::getline(b, line_b)) << file << " has more lines";
+    EXPECT_GT(lines, 0) << file;
+  };
+  same_cells("verification.csv", {"difference", "z", "profile_rms_big", "profile_rms_small"}, {});
+  same_cells("history.csv", {}, {});
+  same_cells("profiles.csv", {}, {});
+  same_cells("prediction.csv", {}, {});
+  same_cells("verification_runs.csv", {}, {"source", "cycles_run"});
+  {
+    const io::Json r = io::read_json((dir / "referenced" / "summary.json").string());
+    EXPECT_EQ(r["verification"]["runs"]["total"].get<int>(), 4);
+    EXPECT_EQ(r["verification"]["runs"]["ran"].get<int>(), 0);
+    EXPECT_EQ(r["verification"]["dem_reference"].get<std::string>(), (dir / "out").string());
+    for (const char* key : {"rms_difference", "max_abs_z", "dem_seconds"})
+      EXPECT_NEAR(r["verification"][key].get<double>(), s["verification"][key].get<double>(),
+                  1e-6 * (1 + std::abs(s["verification"][key].get<double>())))
+          << key;
+    EXPECT_NE(testing::read_text(dir / "referenced" / "report.md").find("read back from"),
+              std::string::npos);
+  }
+  // A reference that cannot serve: a parameter error naming it, nothing written.
+  for (const std::string& bad : std::vector<std::string>{
+           "verification/dem reference=" + (dir / "nowhere").string(),     // no such folder
+           "verification/dem reference=" + (dir / "calibration").string(), // not a verification
+           "prediction/observation cycles=0.5", // the reference compares at 1 cycle
+           "sweep/frequencies=100, 105",        // 105 rpm is not in it
+           "model/cells per section=20"}) {     // its profiles are at other nodes
+    std::vector<std::string> b = referenced;
+    b.push_back(bad); // the last --set of a parameter holds
+    EXPECT_EQ(verify(b, dir / "bad"), 2) << bad;
+    EXPECT_FALSE(fs::exists(dir / "bad")) << bad;
+  }
 
   // A pressure window longer than the runs: a parameter error before any run.
   std::vector<std::string> long_window = o;
