@@ -299,13 +299,13 @@ void ClosureParameters::declare(ParameterRegistry& r) {
         "K: ratio of axial to vertical normal stress in the layers.");
   r.add("earth pressure big", v.earth_pressure_big, "-", kClosureRanges[15].min,
         kClosureRanges[15].max,
-        "K_b: the top layer's own K, used only with model/earth pressure = per layer (which "
-        "needs it > 0). The pile's head pushes layer l by K_l g dH/dy and the bottom layer "
-        "also by the interface traction, which needs K_s >= K_b; with K_b != K_s the model is "
-        "no longer a gradient flow.");
+        "K_b: the top layer's own K, used with model/earth pressure = per layer; 0: K. The "
+        "pile's head pushes layer l by K_l g dH/dy and the bottom layer also by the interface "
+        "traction, which needs K_s >= K_b; with K_b != K_s the model is no longer a gradient "
+        "flow.");
   r.add("earth pressure small", v.earth_pressure_small, "-", kClosureRanges[16].min,
         kClosureRanges[16].max,
-        "K_s: the bottom layer's own K, used only with model/earth pressure = per layer.");
+        "K_s: the bottom layer's own K, used with model/earth pressure = per layer; 0: K.");
   r.add("mobility coupling", v.mobility_coupling, "-", kClosureRanges[8].min, kClosureRanges[8].max,
         "chi: cross-coupling of the layers' mobilities. The big layer drifts by m_bs = 2 chi "
         "sqrt(m_b m_s / r) h_s/(h_b + h_s) per unit force per mass on the small one, the small "
@@ -349,6 +349,13 @@ void ClosureParameters::load(const std::string& base_dir) {
   std::filesystem::path p(table_file);
   if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
   table_.push_back(ClosureTable::read_csv(p.string()));
+}
+
+bool ClosureTable::has_column(const std::string& name) const {
+  const auto& names = column_names();
+  for (int c : columns_)
+    if (names[static_cast<std::size_t>(c)] == name) return true;
+  return false;
 }
 
 void ClosureParameters::use_table(ClosureTable t) {

@@ -98,6 +98,8 @@ public:
   /// `alpha_deg` (ignored by a table without angles).
   ClosureValues at(double rpm, double alpha_deg, ClosureValues base) const;
   bool has_angles() const { return has_angles_; }
+  /// Whether the table has the column `name` (one of column_names()).
+  bool has_column(const std::string& name) const;
   static const std::vector<std::string>& column_names();
 
 private:
@@ -137,6 +139,10 @@ struct ClosureParameters {
   /// std::invalid_argument naming the parameters when r > 1 (ill-posed) or rpm lies outside
   /// the table.
   ClosureValues at_frequency(double rpm) const;
+  /// Whether a table is in use and has the column `name`.
+  bool table_has(const std::string& name) const {
+    return !table_.empty() && table_.front().has_column(name);
+  }
 
 private:
   std::vector<ClosureTable> table_; ///< empty, or the loaded table

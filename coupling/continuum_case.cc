@@ -33,12 +33,14 @@ void ContinuumModelParameters::declare(ParameterRegistry& r) {
                "remixing term included (the gradient flow of the model's energy). The same "
                "without coupling (chi = 0).");
   r.add_choice("earth pressure", earth_pressure, {"common", "per layer"},
-               "How the pile's head pushes the layers. common: both by K g dH/dy (closures/earth "
-               "pressure); per layer: layer l by its own K_l g dH/dy (closures/earth pressure "
-               "big and small, from the table's earth_pressure_big and earth_pressure_small: "
-               "each layer's sigma_yy/sigma_zz in the calibration cell), and the bottom layer "
-               "also by the jump of sigma_yy at the interface, (K_s - K_b) r h_b d ln h_s/dy "
-               "(needs K_s >= K_b). With K_b != K_s the model is no longer a gradient flow.");
+               "How the pile's head pushes the layers. per layer: layer l by its own K_l g "
+               "dH/dy (closures/earth pressure big and small, from the table's "
+               "earth_pressure_big and earth_pressure_small: each layer's sigma_yy/sigma_zz in "
+               "the calibration cell; where one is 0 or not in the table, closures/earth "
+               "pressure K), and the bottom layer also by the jump of sigma_yy at the "
+               "interface, (K_s - K_b) r h_b d ln h_s/dy (needs K_s >= K_b). With K_b != K_s the "
+               "model is no longer a gradient flow. common: both layers by K g dH/dy, the "
+               "per-layer K ignored.");
 }
 
 continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::ClosureValues c) const {
@@ -46,16 +48,13 @@ continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::Closure
     c.earth_pressure_big = c.earth_pressure_small = 0;
     return c;
   }
-  const std::string given = "closures/earth pressure big = " + format_number(c.earth_pressure_big) +
-                            " and earth pressure small = " + format_number(c.earth_pressure_small);
-  if (!(c.earth_pressure_big > 0 && c.earth_pressure_small > 0))
-    throw std::invalid_argument("model/earth pressure = per layer needs each layer's K: " + given +
-                                " (allowed: (0, 100]; a table gives them as columns "
-                                "earth_pressure_big, earth_pressure_small)");
-  if (c.earth_pressure_small < c.earth_pressure_big)
-    throw std::invalid_argument("model/earth pressure = per layer: " + given +
-                                " (allowed: K_s >= K_b; below, the interface traction makes the "
-                                "bottom layer anti-diffusive, an ill-posed model)");
+  if (c.small_earth_pressure() < c.big_earth_pressure())
+    throw std::invalid_argument(
+        "model/earth pressure = per layer: closures/earth pressure big = " +
+        format_number(c.big_earth_pressure()) +
+        " and earth pressure small = " + format_number(c.small_earth_pressure()) +
+        " (allowed: K_s >= K_b; below, the interface traction makes the bottom layer "
+        "anti-diffusive, an ill-posed model; model/earth pressure = common uses one K)");
   return c;
 }
 
@@ -91,6 +90,19 @@ void ContinuumCase::declare(ParameterRegistry& r) {
   time.declare(r);
   output.declare(r);
   sweep.declare(r);
+}
+
+std::string ContinuumCase::earth_pressure_in_use() const {
+  if (model.earth_pressure == "common")
+    return "one K for both layers (model/earth pressure = common)";
+  if (closures.source != "table")
+    return closures.values.earth_pressures_differ()
+               ? "each layer's own K (closures/earth pressure big, small)"
+               : "each layer's own K, both K here";
+  if (closures.table_has("earth_pressure_big") && closures.table_has("earth_pressure_small"))
+    return "each layer's own K (the table's earth_pressure_big, earth_pressure_small)";
+  return "one K for both layers: the table has no earth_pressure_big, earth_pressure_small "
+         "(recalibrate for each layer's own)";
 }
 
 std::vector<double> ContinuumCase::frequencies() const {

@@ -22,11 +22,11 @@ struct ContinuumModelParameters {
   /// own layer only | through the coupling (TwoLayerModel::set_remixing_through_coupling; the
   /// library's default is the gradient flow, the case's the remixing as it is measured)
   std::string remixing = "own layer only";
-  /// common | per layer: whether the pile's head pushes each layer by the table's K or by its
-  /// own K_l (closures earth_pressure_big, earth_pressure_small)
-  std::string earth_pressure = "common";
+  /// per layer | common: whether the pile's head pushes each layer by its own K_l (closures
+  /// earth_pressure_big, earth_pressure_small; K where one is not given) or both by K
+  std::string earth_pressure = "per layer";
   /// The closures as this model uses them: with `common` the per-layer K are dropped. Throws
-  /// std::invalid_argument naming model/earth pressure when `per layer` finds no K_l, or K_s < K_b.
+  /// std::invalid_argument naming model/earth pressure when `per layer` finds K_s < K_b.
   continuum::ClosureValues applied_to(continuum::ClosureValues c) const;
   void declare(ParameterRegistry& r);
   /// Cells of the whole mesh: cells per section x sections x 2^refinements.
@@ -68,6 +68,9 @@ struct ContinuumCase {
   unsigned int cells() const {
     return static_cast<unsigned int>(model.cells(experiment.channel.sections));
   }
+  /// How the pile's head pushes the layers in this case, in words (for the run's summary):
+  /// per layer with each layer's K, or one K (by choice, or for want of the table's columns).
+  std::string earth_pressure_in_use() const;
   /// The frequencies to run: the sweep list, or shaking/frequency alone.
   std::vector<double> frequencies() const;
 };

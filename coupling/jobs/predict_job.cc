@@ -116,7 +116,7 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
   std::snprintf(text, sizeof text, "%zu frequencies %g-%g rpm, %d resamples, table %s",
                 frequencies_.size(), frequencies_.front(), frequencies_.back(),
                 prediction_.resamples, table_path_.c_str());
-  return text;
+  return text + ("; earth pressure: " + case_.earth_pressure_in_use());
 }
 
 namespace {
@@ -221,6 +221,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   j["closure_errors"] = errors_path_;
   j["frequencies"] = frequencies_;
   j["observation_cycles"] = prediction_.observation_cycles;
+  j["earth_pressure"] = case_.earth_pressure_in_use();
   j["optimal_frequency_steady"] = estimate(nominal.best_steady, best_steady);
   j["optimal_frequency_observed"] = estimate(nominal.best_observed, best_observed);
   j["resamples"] = {

@@ -71,12 +71,11 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
     throw ParameterError("closures/table file and design sweep/closure tables are empty: "
                          "'ratchet sweep' needs calibrated closure tables (--closures "
                          "TABLE, from 'ratchet calibrate')");
-  // The case itself is checked without a table: each design gets its family's (and with it
-  // the per-layer K that model/earth pressure = per layer needs).
-  const std::string source = case_.closures.source, earth_pressure = case_.model.earth_pressure;
-  case_.closures.source = "constants", case_.model.earth_pressure = "common";
+  // The case itself is checked without a table: each design gets its family's.
+  const std::string source = case_.closures.source;
+  case_.closures.source = "constants";
   case_.prepare(case_dir);
-  case_.closures.source = source, case_.model.earth_pressure = earth_pressure;
+  case_.closures.source = source;
   if (design_.objective == "observed" && !(design_.observation_cycles > 0))
     throw ParameterError("design sweep/observation cycles = 0 with design sweep/objective = "
                          "observed: nothing has happened at t = 0 (allowed: (0, 1e7] cycles, "

@@ -65,9 +65,9 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"sweep/frequencies=100, 90"}, "unsorted"),
                      {"sweep/frequencies", "100, 90", "increase strictly"});
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
-  expect_clear_error(
-      run({"model/earth pressure=per layer", "closures/earth pressure big=1.2"}, "per_layer"),
-      {"model/earth pressure", "earth pressure small = 0 "});
+  // K_s not given is K = 1, below the given K_b.
+  expect_clear_error(run({"closures/earth pressure big=1.2"}, "per_layer"),
+                     {"model/earth pressure", "earth pressure small = 1 ", "big = 1.2 "});
   expect_clear_error(
       run({"model/earth pressure=per layer", "closures/earth pressure big=2",
            "closures/earth pressure small=1"},
@@ -80,9 +80,25 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
 
 // With the common K the per-layer K are not used: values that `per layer` refuses run.
 TEST(ContinuumJob, TheCommonEarthPressureIgnoresThePerLayerOnes) {
-  const Outcome o =
-      run({"closures/earth pressure big=2", "closures/earth pressure small=1"}, "common_ignores");
+  const Outcome o = run({"model/earth pressure=common", "closures/earth pressure big=2",
+                         "closures/earth pressure small=1"},
+                        "common_ignores");
   EXPECT_EQ(o.code, 0) << o.err;
+}
+
+// Each layer's K defaults to K: per layer (the default) without them is the common model, the
+// same run to the last digit; with them it is another run.
+TEST(ContinuumJob, PerLayerWithoutEachLayersKIsTheCommonModel) {
+  const Outcome per_layer = run({}, "per_layer_default"),
+                common = run({"model/earth pressure=common"}, "common_default"),
+                own = run({"closures/earth pressure small=1.5"}, "per_layer_own");
+  ASSERT_EQ(per_layer.code, 0) << per_layer.err;
+  ASSERT_EQ(common.code, 0) << common.err;
+  ASSERT_EQ(own.code, 0) << own.err;
+  const std::string series = read(per_layer.dir / "time_series.csv");
+  EXPECT_FALSE(series.empty());
+  EXPECT_EQ(series, read(common.dir / "time_series.csv"));
+  EXPECT_NE(read(own.dir / "time_series.csv"), series);
 }
 
 TEST(ContinuumJob, OneFrequencyWritesEveryOutput) {

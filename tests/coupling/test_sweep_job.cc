@@ -318,8 +318,9 @@ TEST(SweepJob, GivesPredictsAnswerAtTheCalibratedDesignAndListsWhatItCannotRun) 
   EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
-// model/earth pressure = per layer takes each layer's K from the family tables: a table with
-// the two columns runs, one without them is refused before anything is written.
+// model/earth pressure = per layer (the default) takes each layer's K from the family tables:
+// a table without the two columns gives the common model's sweep to the last digit, one with
+// them another sweep.
 TEST(SweepJob, PerLayerEarthPressureComesFromTheTables) {
   const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_per_layer";
   fs::remove_all(dir);
@@ -334,17 +335,20 @@ TEST(SweepJob, PerLayerEarthPressureComesFromTheTables) {
     in.close();
     std::ofstream(with_k) << out.str();
   }
-  auto sweep = [&](const fs::path& table, const fs::path& out) {
+  auto sweep = [&](const fs::path& table, const std::string& model, const fs::path& out) {
     SweepJob job;
     return testing::run_job_quietly(job,
                                     {"closures/table file=" + table.string(), "time/end time=20000",
-                                     "sweep/frequencies=95, 105", "model/earth pressure=per layer"},
+                                     "sweep/frequencies=95, 105", "model/earth pressure=" + model},
                                     out);
   };
-  EXPECT_EQ(sweep(bare, dir / "refused"), 2);
-  EXPECT_FALSE(fs::exists(dir / "refused"));
-  ASSERT_EQ(sweep(with_k, dir / "ran"), 0);
-  EXPECT_EQ(lines(dir / "ran" / "sweep.csv").size(), 3u);
+  ASSERT_EQ(sweep(bare, "per layer", dir / "bare_per_layer"), 0);
+  ASSERT_EQ(sweep(bare, "common", dir / "bare_common"), 0);
+  ASSERT_EQ(sweep(with_k, "per layer", dir / "k_per_layer"), 0);
+  const auto rows = lines(dir / "bare_per_layer" / "sweep.csv");
+  EXPECT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows, lines(dir / "bare_common" / "sweep.csv"));
+  EXPECT_NE(lines(dir / "k_per_layer" / "sweep.csv"), rows);
 }
 
 } // namespace
