@@ -24,6 +24,7 @@ add_library(ratchet_coupling
   dem_case.cc
   dem_run.cc
   experiment.cc
+  prediction/closure_smoothing.cc
   prediction/prediction.cc
   sweep/calibration_coverage.cc
   sweep/design_space.cc

@@ -92,17 +92,16 @@ void ContinuumCase::declare(ParameterRegistry& r) {
   sweep.declare(r);
 }
 
-std::string ContinuumCase::earth_pressure_in_use() const {
+std::string ContinuumCase::earth_pressure_in_use(const std::vector<double>& rpm) const {
   if (model.earth_pressure == "common")
     return "one K for both layers (model/earth pressure = common)";
-  if (closures.source != "table")
-    return closures.values.earth_pressures_differ()
-               ? "each layer's own K (closures/earth pressure big, small)"
-               : "each layer's own K, both K here";
-  if (closures.table_has("earth_pressure_big") && closures.table_has("earth_pressure_small"))
-    return "each layer's own K (the table's earth_pressure_big, earth_pressure_small)";
-  return "one K for both layers: the table has no earth_pressure_big, earth_pressure_small "
-         "(recalibrate for each layer's own)";
+  bool differ = false;
+  for (double n : rpm) differ = differ || closures.at_frequency(n).earth_pressures_differ();
+  if (!differ) return "one K for both layers (no layer's own K differs from it)";
+  const bool table =
+      closures.table_has("earth_pressure_big") && closures.table_has("earth_pressure_small");
+  return table ? "each layer's own K (the table's earth_pressure_big, earth_pressure_small)"
+               : "each layer's own K (closures/earth pressure big, small)";
 }
 
 std::vector<double> ContinuumCase::frequencies() const {

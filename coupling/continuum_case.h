@@ -68,9 +68,10 @@ struct ContinuumCase {
   unsigned int cells() const {
     return static_cast<unsigned int>(model.cells(experiment.channel.sections));
   }
-  /// How the pile's head pushes the layers in this case, in words (for the run's summary):
-  /// per layer with each layer's K, or one K (by choice, or for want of the table's columns).
-  std::string earth_pressure_in_use() const;
+  /// How the pile's head pushes the layers at the frequencies `rpm`, in words (for the run's
+  /// summary): each layer's own K and where they come from, or one K (by choice, or because
+  /// no layer's K differs from it).
+  std::string earth_pressure_in_use(const std::vector<double>& rpm) const;
   /// The frequencies to run: the sweep list, or shaking/frequency alone.
   std::vector<double> frequencies() const;
 };

@@ -127,6 +127,7 @@ fs::path settle_input(Job& job, io::ParameterFile& file, const JobOptions& opt) 
                          (job.resumable() ? ", --resume to continue)" : ")"));
   if (fs::exists(dir) && !fs::is_directory(dir))
     throw ParameterError("output directory " + dir.string() + " is a file");
+  job.check_output_directory(dir);
   return dir;
 }
 

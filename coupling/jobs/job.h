@@ -46,6 +46,9 @@ public:
   /// --resume: read and check the checkpoint in `dir` against definition() before anything
   /// is written (and keep it for run). Throws ParameterError naming what is wrong.
   virtual void check_resume(const std::filesystem::path& /*dir*/) {}
+  /// The output folder `dir` (not yet opened): a job whose input lives in a folder refuses to
+  /// write into it. Throws ParameterError.
+  virtual void check_output_directory(const std::filesystem::path& /*dir*/) const {}
   /// Run and write the results into `out`. Throws on a runtime failure.
   virtual Status run(OutputFolder& out, const JobOptions& options) = 0;
   /// Every rank's outcome of input checks and folder preparation (0 or an exit code), so that

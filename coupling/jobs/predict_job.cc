@@ -8,6 +8,7 @@
 #include "coupling/io/json.h"
 #include "coupling/io/parameter_file.h"
 #include "coupling/jobs/calibrate_job.h"
+#include "coupling/prediction/closure_smoothing.h"
 #include "coupling/version.h"
 
 #include <algorithm>
@@ -106,6 +107,17 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
   } catch (const std::invalid_argument& e) {
     throw ParameterError(e.what());
   }
+  // Every frequency the job runs, not only the case's: the model's K there (K_s >= K_b).
+  try {
+    for (double n : frequencies_) case_.model.applied_to(case_.closures.at_frequency(n));
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
+  if (prediction_.smoothing != "none" && errors_path_.empty())
+    throw ParameterError("prediction/smoothing = " + prediction_.smoothing +
+                         " weighs each closure by its errors, but there are none (no "
+                         "calibration.csv beside " +
+                         table_path_ + " and prediction/errors file is empty; allowed: none)");
   if (prediction_.resamples > 0 && errors_path_.empty())
     throw ParameterError("prediction/resamples = " + std::to_string(prediction_.resamples) +
                          " but there are no closure errors (no calibration.csv beside " +
@@ -116,7 +128,7 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
   std::snprintf(text, sizeof text, "%zu frequencies %g-%g rpm, %d resamples, table %s",
                 frequencies_.size(), frequencies_.front(), frequencies_.back(),
                 prediction_.resamples, table_path_.c_str());
-  return text + ("; earth pressure: " + case_.earth_pressure_in_use());
+  return text + ("; earth pressure: " + case_.earth_pressure_in_use(frequencies_));
 }
 
 namespace {
@@ -146,6 +158,24 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   const double start = wall_now();
   std::printf("Ratchet %s predict: %zu frequencies, observation at %g cycles, %d resamples\n",
               kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
+  // The smoothed table replaces the measured one for the nominal curve (and for whatever a
+  // derived job reruns of case_); the resamples are drawn from the measured one, then smoothed.
+  const bool smoothing = prediction_.smoothing != "none";
+  const double density_ratio = case_.closures.values.density_ratio;
+  std::vector<SmoothedClosure> smoothed;
+  if (smoothing) {
+    const ClosureRows rows = smooth_in_frequency(table_, errors_, prediction_.smoothing_degree,
+                                                 density_ratio, &smoothed);
+    const std::string csv = closure_rows_csv(rows);
+    out.write("closures_smoothed.csv", csv);
+    try {
+      case_.closures.use_table(
+          continuum::ClosureTable::read_text(csv, (out.path() / "closures_smoothed.csv").string()));
+      for (double n : frequencies_) case_.model.applied_to(case_.closures.at_frequency(n));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("the smoothed closures: ") + e.what());
+    }
+  }
   nominal_ = predict_curve(
       case_, frequencies_, prediction_.observation_cycles, [&](const PredictedPoint& p) {
         if (!opt.quiet)
@@ -167,6 +197,8 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
     try {
       rows = resample(table_, errors_, case_.closures.values,
                       static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
+      if (smoothing)
+        rows = smooth_in_frequency(rows, errors_, prediction_.smoothing_degree, density_ratio);
     } catch (const std::invalid_argument& e) { // closures the model cannot take
       failures.push_back(std::string(name) + ": " + e.what());
       continue;
@@ -221,13 +253,24 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   j["closure_errors"] = errors_path_;
   j["frequencies"] = frequencies_;
   j["observation_cycles"] = prediction_.observation_cycles;
-  j["earth_pressure"] = case_.earth_pressure_in_use();
+  j["earth_pressure"] = case_.earth_pressure_in_use(frequencies_);
+  j["smoothing"] = {{"mode", prediction_.smoothing}, {"degree", prediction_.smoothing_degree}};
+  if (smoothing) {
+    io::Json list = io::Json::array();
+    for (const SmoothedClosure& s : smoothed)
+      list.push_back({{"closure", s.name},
+                      {"degree", s.degree},
+                      {"reduced_chi2", std::isfinite(s.reduced_chi2) ? io::Json(s.reduced_chi2)
+                                                                     : io::Json(nullptr)}});
+    j["smoothing"]["closures"] = list;
+  }
   j["optimal_frequency_steady"] = estimate(nominal.best_steady, best_steady);
   j["optimal_frequency_observed"] = estimate(nominal.best_observed, best_observed);
   j["resamples"] = {
       {"asked", prediction_.resamples}, {"completed", resampled.size()}, {"failed", failures}};
   j["wall_seconds"] = {{"total", wall_now() - start}, {"nominal", nominal_seconds}};
   j["files"] = {"prediction.csv", "resamples/"};
+  if (smoothing) j["files"].push_back("closures_smoothed.csv");
   if (write_summary_) out.write("summary.json", j.dump(2) + "\n");
 
   auto spread = [](const std::vector<double>& v) {

@@ -10,6 +10,7 @@
 #include "coupling/io/json.h"
 #include "dem/channel_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,63 +91,110 @@ DemSide VerifyJob::read_reference() {
   const std::string dir = verification_.dem_reference; // a copy: verification_ is replaced
   const std::string what = "verification/dem reference = " + dir;
   if (!fs::is_directory(dir)) throw ParameterError(what + ": there is no such folder");
-  io::Json summary;
+  // Its settings, from its summary.json (older ones lack the kernel width and the pressure
+  // window: those from its parameters.prm).
+  VerificationParameters settings = verification_;
+  double cycles = 0;
   try {
-    summary = io::read_json((fs::path(dir) / "summary.json").string());
+    const io::Json summary = io::read_json((fs::path(dir) / "summary.json").string());
+    if (!summary.is_object() || !summary.contains("verification") ||
+        !summary["verification"].is_object() || summary.value("status", "") != "completed")
+      throw ParameterError(what +
+                           ": not the folder of a completed 'ratchet verify' (its summary.json "
+                           "has no verification)");
+    const io::Json& v = summary["verification"];
+    cycles = v.at("cycles").get<double>();
+    settings.seeds = v.at("seeds").get<int>();
+    settings.averaging_cycles = v.at("averaging_cycles").get<double>();
+    settings.pressure = v.at("pressure").get<bool>();
+    normal_stiffness_ = v.at("normal_stiffness").get<double>();
+    steps_per_collision_ = v.at("steps_per_collision").get<int>();
+    if (v.contains("profile_kernel_width") && v.contains("pressure_averaging_cycles")) {
+      settings.profile_kernel_width = v["profile_kernel_width"].get<double>();
+      settings.pressure_averaging_cycles = v["pressure_averaging_cycles"].get<double>();
+    } else {
+      io::ParameterFile file;
+      VerifyJob reference;
+      reference.declare(file);
+      file.parse_file((fs::path(dir) / "parameters.prm").string());
+      settings.profile_kernel_width = reference.verification_.profile_kernel_width;
+      settings.pressure_averaging_cycles = reference.verification_.pressure_averaging_cycles;
+    }
+  } catch (const ParameterError&) {
+    throw;
   } catch (const std::exception& e) {
-    throw ParameterError(what + ": " + e.what());
+    throw ParameterError(what + ": its summary.json or parameters.prm cannot be read: " + e.what());
   }
-  if (!summary.is_object() || !summary.contains("verification") ||
-      !summary["verification"].is_object() || summary.value("status", "") != "completed")
-    throw ParameterError(what +
-                         ": not the folder of a completed 'ratchet verify' (its summary.json has "
-                         "no verification)");
-  // Its parameters, read as this job reads its own: the scene and the observation time must
-  // be this verification's; its DEM settings become this one's.
-  io::ParameterFile file;
-  VerifyJob reference;
-  reference.declare(file);
-  const std::string prm = (fs::path(dir) / "parameters.prm").string();
-  try {
-    file.parse_file(prm);
-  } catch (const std::exception& e) {
-    throw ParameterError(what + ": its parameters.prm cannot be read: " + e.what());
-  }
-  std::map<std::string, std::string> values;
-  for (const auto& [name, value] : file.values()) values[name] = value;
-  const std::string differences = scene_differences(values, "in the reference");
-  if (!differences.empty()) throw ParameterError(what + " verifies another scene: " + differences);
-  if (reference.prediction().observation_cycles != prediction().observation_cycles)
+  if (cycles != prediction().observation_cycles)
     throw ParameterError(
         "prediction/observation cycles = " + format_number(prediction().observation_cycles) + ": " +
-        what + " compares at " + format_number(reference.prediction().observation_cycles) +
-        " cycles (allowed: that)");
-  const std::string cache = verification_.cache_directory;
-  verification_ = reference.verification_;
-  verification_.dem_reference = dir;
-  verification_.cache_directory = cache;
-  const io::Json& settings = summary["verification"];
-  normal_stiffness_ = settings.value("normal_stiffness", NAN);
-  steps_per_collision_ = settings.value("steps_per_collision", 0);
-  DemSide side;
+        what + " compares at " + format_number(cycles) + " cycles (allowed: that)");
+  settings.dem_reference = dir;
+  verification_ = settings;
+  DemSide all;
   try {
-    side = read_dem_side(dir);
+    all = read_dem_side(dir);
   } catch (const std::runtime_error& e) {
     throw ParameterError(what + ": " + e.what());
   }
-  // The profiles are compared node by node: the reference's must be at the model's nodes.
-  const std::size_t nodes = continuum_case().cells() + 1;
+  // Only the frequencies compared, each complete: every cycle of sigma_s(t), a profile at
+  // each of the model's nodes (uniform, L_t / cells apart), and its runs made of this
+  // scene's DEM: each run's cache key (every DEM parameter but its length) is the key this
+  // verification's run at that N and seed would have.
+  const int whole = static_cast<int>(std::floor(cycles + 1e-9));
+  const std::size_t cells = continuum_case().cells();
+  const double length = continuum_case().profile().length;
+  DemSide side;
   for (double n : frequencies()) {
-    const DemFrequency* f = side.find(n);
+    const DemFrequency* f = all.find(n);
     if (!f)
       throw ParameterError(what + " has no DEM at " + format_number(n) +
                            " rpm (sweep/frequencies, or the table's, must be among its own)");
-    if (!f->y.empty() && f->y.size() != nodes)
-      throw ParameterError(what + ": its profiles at " + format_number(n) + " rpm are at " +
-                           std::to_string(f->y.size()) + " nodes, the model has " +
-                           std::to_string(nodes) + " (model/cells per section differs)");
+    const std::string at = what + ", " + format_number(n) + " rpm: ";
+    if (f->history_mean.size() != static_cast<std::size_t>(whole))
+      throw ParameterError(at + "history.csv has " + std::to_string(f->history_mean.size()) +
+                           " cycles of sigma_s(t), not " + std::to_string(whole));
+    if (f->y.size() != cells + 1)
+      throw ParameterError(at + "its profiles are at " + std::to_string(f->y.size()) +
+                           " nodes, the model's at " + std::to_string(cells + 1) +
+                           " (model/cells per section, model/refinements)");
+    for (std::size_t k = 0; k <= cells; ++k) {
+      const double y = length * static_cast<double>(k) / static_cast<double>(cells);
+      if (std::abs(f->y[k] - y) > 1e-7 * (1 + std::abs(y)))
+        throw ParameterError(at + "its profile node " + std::to_string(k) + " is at y = " +
+                             format_number(f->y[k]) + " d_s, the model's at " + format_number(y));
+    }
+    side.frequencies.push_back(*f);
+    int runs = 0;
+    for (const DemRunRecord& r : all.runs) {
+      if (r.rpm != f->rpm) continue;
+      const std::string key =
+          locate_cached_dem(full_run_overrides(scene_, n, r.seed, cycles, normal_stiffness_,
+                                               steps_per_collision_, verification_.pressure),
+                            verification_.cache_directory)
+              .key;
+      if (key != r.key)
+        throw ParameterError(at + "its run of seed " + std::to_string(r.seed) + " (key " + r.key +
+                             ") is not this calibration's DEM (key " + key +
+                             "): another scene, contact law or time step");
+      side.runs.push_back(r);
+      ++runs;
+    }
+    if (runs != f->sigma.seeds)
+      throw ParameterError(at + "verification_runs.csv has " + std::to_string(runs) +
+                           " runs, verification.csv " + std::to_string(f->sigma.seeds) + " seeds");
   }
   return side;
+}
+
+void VerifyJob::check_output_directory(const fs::path& dir) const {
+  const std::string& reference = verification_.dem_reference;
+  std::error_code ec;
+  if (!reference.empty() && fs::exists(dir) && fs::equivalent(dir, reference, ec))
+    throw ParameterError("output directory " + dir.string() +
+                         " is verification/dem reference: "
+                         "writing there would replace the DEM side it reads (allowed: another "
+                         "folder)");
 }
 
 int VerifyJob::agree(int code) {
@@ -267,11 +315,17 @@ DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
       const std::string checkpoint = (r.run.dir / "checkpoint.bin").string();
       try {
         r.split = final_separation_split(checkpoint, e, cycles);
-        between.push_back(r.split.between);
-        within.push_back(r.split.within);
-        if (!model.y.empty())
-          profiles.push_back(final_layer_profile(checkpoint, e, model.y,
-                                                 verification_.profile_kernel_width, cycles));
+        if (std::isfinite(r.split.between)) {
+          between.push_back(r.split.between);
+          within.push_back(r.split.within);
+        }
+      } catch (const std::exception&) {
+        // the profile's note below says why
+      }
+      if (model.y.empty()) continue;
+      try {
+        profiles.push_back(final_layer_profile(checkpoint, e, model.y,
+                                               verification_.profile_kernel_width, cycles));
       } catch (const std::runtime_error& x) {
         std::fprintf(stderr, "ratchet: note: no layer profile of the run at %g rpm, seed %d: %s\n",
                      r.rpm, r.seed, printable_line(x.what()).c_str());
@@ -293,6 +347,7 @@ DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
       f.history_error.push_back(st.error);
     }
     f.y = model.y;
+    f.width = model.width;
     for (std::size_t k = 0; k < model.y.size(); ++k) {
       std::vector<double> big, small, local_big, local_small;
       for (const auto& d : profiles) {
@@ -371,13 +426,16 @@ std::string VerifyJob::profiles_csv(const DemSide& dem, std::vector<double>& rms
                                  std::to_string(k) + " at y = " + format_number(f.y[k]) +
                                  ", the model's at " + format_number(model.y[k]));
       auto at = [&](const std::vector<double>& v) { return known ? v[k] : NAN; };
-      sum_big += std::pow(model.h_big[k] - at(f.h_big), 2);
-      sum_small += std::pow(model.h_small[k] - at(f.h_small), 2);
+      // h = volume per length over the model's width: a reference's over its own model's.
+      const double rescale = known && k < f.width.size() ? f.width[k] / model.width[k] : 1.0;
+      auto per_width = [&](const std::vector<double>& v) { return at(v) * rescale; };
+      sum_big += std::pow(model.h_big[k] - per_width(f.h_big), 2);
+      sum_small += std::pow(model.h_small[k] - per_width(f.h_small), 2);
       s << number(p.rpm) << "," << number(model.y[k]) << "," << number(model.width[k]) << ","
-        << number(model.h_big[k]) << "," << number(model.h_small[k]) << "," << number(at(f.h_big))
-        << "," << number(at(f.h_big_error)) << "," << number(at(f.h_small)) << ","
-        << number(at(f.h_small_error)) << "," << number(at(f.local_h_big)) << ","
-        << number(at(f.local_h_small)) << "\n";
+        << number(model.h_big[k]) << "," << number(model.h_small[k]) << ","
+        << number(per_width(f.h_big)) << "," << number(per_width(f.h_big_error)) << ","
+        << number(per_width(f.h_small)) << "," << number(per_width(f.h_small_error)) << ","
+        << number(at(f.local_h_big)) << "," << number(at(f.local_h_small)) << "\n";
     }
     const double n = static_cast<double>(model.y.size());
     rms_big.push_back(n > 0 ? std::sqrt(sum_big / n) : NAN);
@@ -508,6 +566,8 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"normal_stiffness", normal_stiffness_},
                        {"steps_per_collision", steps_per_collision_},
                        {"averaging_cycles", verification_.averaging_cycles},
+                       {"profile_kernel_width", verification_.profile_kernel_width},
+                       {"pressure_averaging_cycles", verification_.pressure_averaging_cycles},
                        {"pressure", verification_.pressure},
                        {"cache_directory", verification_.cache_directory},
                        {"dem_reference", verification_.dem_reference},
@@ -526,6 +586,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"ranks", ranks::size()}};
   j["files"] = {"prediction.csv", "resamples/",   "verification.csv", "verification_runs.csv",
                 "history.csv",    "profiles.csv", "report.md"};
+  if (summary_.contains("files") && std::find(summary_["files"].begin(), summary_["files"].end(),
+                                              "closures_smoothed.csv") != summary_["files"].end())
+    j["files"].push_back("closures_smoothed.csv");
   j["wall_seconds"]["total"] = wall_now() - start;
   j["wall_seconds"]["prediction"] = model_seconds;
   out.write("summary.json", j.dump(2) + "\n");

@@ -53,10 +53,12 @@ private:
   /// no profile).
   std::string profiles_csv(const DemSide& dem, std::vector<double>& rms_big,
                            std::vector<double>& rms_small) const;
-  /// The reference's DEM side (verification/dem reference), checked against this
-  /// verification: its scene, observation time, averaging and frequencies. Throws
-  /// ParameterError naming the parameter and what differs.
+  /// The reference's DEM side (verification/dem reference) at this verification's
+  /// frequencies, checked against it: the observation time, each run's cache key (its DEM
+  /// inputs), every cycle and profile node present; its settings become verification_.
+  /// Throws ParameterError naming the parameter and what differs.
   DemSide read_reference();
+  void check_output_directory(const std::filesystem::path& dir) const override;
 
   VerificationParameters verification_;
   ParameterValues scene_; ///< the calibration's parameters.prm

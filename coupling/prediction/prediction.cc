@@ -27,6 +27,15 @@ void PredictionParameters::declare(ParameterRegistry& r) {
   r.add_text("errors file", errors_file,
              "calibration.csv of 'ratchet calibrate' with the closures' standard errors; empty: "
              "calibration.csv beside closures/table file (none there: no resampling).");
+  r.add_choice("smoothing", smoothing, {"none", "polynomial"},
+               "none: each closure as measured at each N, linear between. polynomial: each "
+               "closure replaced by the lowest-degree polynomial in N (up to smoothing degree, "
+               "with 2 degrees of freedom left) that describes it within its errors (weighted "
+               "least squares, chi2/dof <= 1 + 2 sqrt(2/dof)), or kept as measured where none "
+               "does; each resampled table is smoothed the same way. Needs the errors file. "
+               "closures_smoothed.csv and summary.json say what was smoothed.");
+  r.add("smoothing degree", smoothing_degree, "-", 0, 3,
+        "Highest polynomial degree of prediction/smoothing = polynomial.");
 }
 
 namespace {
@@ -159,6 +168,14 @@ continuum::ClosureValues row_values(const ClosureRows& t, std::size_t r,
 
 } // namespace
 
+double physical_closure(const std::string& name, double v, double density_ratio) {
+  if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
+  // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
+  if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);
+  if (name == "mobility_coupling") v = std::clamp(v, -1.0, 1.0);
+  return v;
+}
+
 ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
                      const continuum::ClosureValues& constants, unsigned long long seed) {
   const double density_ratio = constants.density_ratio;
@@ -180,10 +197,7 @@ ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
       const std::string& name = t.columns[c];
       const bool layer_k = name == "earth_pressure_big" || name == "earth_pressure_small";
       v += errors.values[r][c] * (layer_k ? z_layer_k(rng_layer_k) : z(rng));
-      if (name.rfind("mobility", 0) == 0 || name.rfind("diffusion", 0) == 0) v = std::max(0.0, v);
-      // The model's limit r = kappa_P rho_b / rho_s <= 1, as the calibration writes the table.
-      if (name == "pressure_factor") v = std::clamp(v, 0.0, 1.0 / density_ratio);
-      if (name == "mobility_coupling") v = std::clamp(v, -1.0, 1.0);
+      v = physical_closure(name, v, density_ratio);
     }
     // With the free drifts' errors: f = M^-1 c from the drawn c and the drawn mobility matrix
     // (m_b, m_s, chi; the drawn f above is replaced), c being the nominal table's own free

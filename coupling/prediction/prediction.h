@@ -22,6 +22,8 @@ struct PredictionParameters {
   int resamples = 16;             ///< resampled tables for the uncertainty (0: none)
   int seed = 1;                   ///< of the resampling
   std::string errors_file;        ///< calibration.csv; empty: the one beside the table
+  std::string smoothing = "none"; ///< none | polynomial: the closures smoothed in N
+  int smoothing_degree = 2;       ///< the polynomials' highest degree
   void declare(ParameterRegistry& r);
 };
 
@@ -67,6 +69,9 @@ ClosureRows read_closure_errors(const std::string& path, const ClosureRows& tabl
 /// draws, as the calibration derives it.
 ClosureRows resample(const ClosureRows& table, const ClosureRows& errors,
                      const continuum::ClosureValues& constants, unsigned long long seed);
+/// A closure value kept physical, as `resample` keeps its draws: mobilities and remixing >= 0,
+/// kappa_P in [0, 1 / density_ratio], |mobility_coupling| <= 1; others as they are.
+double physical_closure(const std::string& name, double value, double density_ratio);
 std::string closure_rows_csv(const ClosureRows& t);
 
 /// The q-quantile (0 <= q <= 1) of the finite values, linearly interpolated; NaN if none.

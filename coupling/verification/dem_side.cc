@@ -4,6 +4,7 @@
 #include "coupling/base/input_file.h"
 #include "coupling/io/parameter_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -11,9 +12,16 @@
 
 namespace ratchet {
 
+namespace {
+// Frequencies read back from a CSV's 8 significant digits against those of a table.
+bool same_frequency(double a, double b) {
+  return std::abs(a - b) <= 1e-7 * std::max(std::abs(a), std::abs(b));
+}
+} // namespace
+
 const DemFrequency* DemSide::find(double rpm) const {
   for (const DemFrequency& f : frequencies)
-    if (f.rpm == rpm) return &f;
+    if (same_frequency(f.rpm, rpm)) return &f;
   return nullptr;
 }
 
@@ -49,6 +57,14 @@ public:
     if (it == column_.end()) throw std::runtime_error(path_ + " has no column " + name);
     return rows_[row][it->second];
   }
+  /// A whole number >= 1 (a count, a seed).
+  int count(std::size_t row, const std::string& name) const {
+    const double v = number(row, name);
+    if (!(v >= 1 && v <= 1e9 && v == std::floor(v)))
+      throw std::runtime_error(path_ + ", line " + std::to_string(lines_[row]) + ", column " +
+                               name + ": '" + text(row, name) + "' is not a whole number >= 1");
+    return static_cast<int>(v);
+  }
   /// A number; "nan" (what the writer gives for what is not finite) is NaN.
   double number(std::size_t row, const std::string& name) const {
     const std::string& t = text(row, name);
@@ -81,7 +97,7 @@ DemSide read_dem_side(const std::string& folder) {
     if (side.find(f.rpm))
       throw std::runtime_error(file("verification.csv") + " has " + format_number(f.rpm) +
                                " rpm twice");
-    const int seeds = static_cast<int>(table.number(r, "seeds"));
+    const int seeds = table.count(r, "seeds");
     // Each quantity's mean in the column `name`, its error in `name`_error.
     auto stats = [&](const std::string& name) {
       return SeedStatistics{table.number(r, name), NAN, table.number(r, name + "_error"), seeds};
@@ -99,7 +115,7 @@ DemSide read_dem_side(const std::string& folder) {
   auto entry = [&](const CsvFile& csv, std::size_t row, const char* name) -> DemFrequency& {
     const double rpm = csv.number(row, "frequency");
     for (DemFrequency& f : side.frequencies)
-      if (f.rpm == rpm) return f;
+      if (same_frequency(f.rpm, rpm)) return f;
     throw std::runtime_error(file(name) + " has " + format_number(rpm) +
                              " rpm, verification.csv does not");
   };
@@ -116,6 +132,7 @@ DemSide read_dem_side(const std::string& folder) {
   for (std::size_t r = 0; r < profiles.rows(); ++r) {
     DemFrequency& f = entry(profiles, r, "profiles.csv");
     f.y.push_back(profiles.number(r, "y"));
+    f.width.push_back(profiles.number(r, "width"));
     f.h_big.push_back(profiles.number(r, "dem_h_big"));
     f.h_big_error.push_back(profiles.number(r, "dem_h_big_error"));
     f.h_small.push_back(profiles.number(r, "dem_h_small"));
@@ -127,7 +144,7 @@ DemSide read_dem_side(const std::string& folder) {
   for (std::size_t r = 0; r < runs.rows(); ++r) {
     DemRunRecord run;
     run.rpm = entry(runs, r, "verification_runs.csv").rpm;
-    run.seed = static_cast<int>(runs.number(r, "seed"));
+    run.seed = runs.count(r, "seed");
     run.sigma = runs.number(r, "sigma_s");
     run.source = "reference";
     run.seconds = runs.number(r, "seconds");
@@ -135,6 +152,11 @@ DemSide read_dem_side(const std::string& folder) {
     run.key = runs.text(r, "key");
     run.pressure_gradient = runs.number(r, "pressure_gradient");
     run.kappa = runs.number(r, "kappa");
+    for (const DemRunRecord& other : side.runs)
+      if (other.rpm == run.rpm && other.seed == run.seed)
+        throw std::runtime_error(file("verification_runs.csv") + " has the run at " +
+                                 format_number(run.rpm) + " rpm, seed " + std::to_string(run.seed) +
+                                 " twice");
     side.runs.push_back(run);
   }
   return side;

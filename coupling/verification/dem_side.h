@@ -23,6 +23,7 @@ struct DemFrequency {
   /// volume per length over the model's width W(y) (the model's h) with its error, and of the
   /// local thickness (volume over the kernel-weighted base area).
   std::vector<double> y, h_big, h_big_error, h_small, h_small_error, local_h_big, local_h_small;
+  std::vector<double> width; ///< the W(y) that h_big, h_small are over
 };
 
 struct DemRunRecord {
@@ -39,7 +40,7 @@ struct DemRunRecord {
 struct DemSide {
   std::vector<DemFrequency> frequencies;
   std::vector<DemRunRecord> runs;
-  /// The frequency's entry, or nullptr.
+  /// The frequency's entry (to the 8 digits a CSV holds), or nullptr.
   const DemFrequency* find(double rpm) const;
 };
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // `ratchet predict`: the optimum of a sampled curve, the resampling of a closure table within
-// its errors, and the job on a table with errors (its answer, its files, its bad inputs).
+// its errors, the smoothing in N, and the job on a table with errors (its answer, its files,
+// its bad inputs).
 #include "continuum/closures.h"
 #include "coupling/io/json.h"
 #include "coupling/jobs/predict_job.h"
+#include "coupling/prediction/closure_smoothing.h"
 #include "coupling/prediction/prediction.h"
 #include "tests/coupling/calibration_folder.h"
 #include "tests/coupling/quiet_job.h"
@@ -12,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <random>
 #include <sstream>
 
 namespace ratchet {
@@ -156,6 +159,58 @@ TEST(Prediction, OverburdenErrorsAreReadOrRejected) {
   }
 }
 
+// Smoothing in N on a table with known truth: 11 frequencies, each closure drawn about its
+// true curve with its standard error sigma (a fixed seed).
+TEST(ClosureSmoothing, KeepsWhatAPolynomialDescribesAndOnlyThat) {
+  ClosureRows t, e;
+  t.columns = e.columns = {"wall_force_big", "mobility_small", "diffusion_big", "mobility_big"};
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const double sigma = 0.002;
+  auto quadratic = [](double n) { return 0.02 + 4e-4 * (n - 80) + 1e-5 * (n - 105) * (n - 105); };
+  // mobility_small: a step (a fluidisation threshold) no quadratic describes within 0.002;
+  // diffusion_big: exact (error 0), so not weighable; mobility_big: a line through 0 at
+  // 80 rpm, its noisy values below 0 there kept physical (>= 0) after the fit.
+  for (double n = 80; n <= 130; n += 5) {
+    t.rpm.push_back(n);
+    e.rpm.push_back(n);
+    t.values.push_back({quadratic(n) + sigma * z(rng), n < 105 ? 0.01 : 0.3, 0.05,
+                        1e-3 * (n - 80) + sigma * z(rng)});
+    e.values.push_back({sigma, sigma, 0.0, sigma});
+  }
+  std::vector<SmoothedClosure> report;
+  const ClosureRows s = smooth_in_frequency(t, e, 2, 1.0, &report);
+  ASSERT_EQ(report.size(), 4u);
+  // The quadratic: degree 1 or 2 (a line misses its curvature, 1e-5 x 25^2 = 6e-3 = 3 sigma,
+  // by chance only), and closer to the truth than the measurements: a fit of p <= 3
+  // coefficients to n = 11 points has an expected rms error sigma sqrt(p/n) <= 0.52 sigma,
+  // against sigma for the raw values; checked below 0.8 sigma, and each point within 3 of the
+  // fit's own error sigma sqrt(p/n) of about 2 sigma sqrt(3/11).
+  EXPECT_GE(report[0].degree, 1);
+  double raw = 0, fit = 0;
+  for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+    const double truth = quadratic(t.rpm[r]);
+    raw += std::pow(t.values[r][0] - truth, 2) / t.rpm.size();
+    fit += std::pow(s.values[r][0] - truth, 2) / t.rpm.size();
+    EXPECT_NEAR(s.values[r][0], truth, 3 * 2 * sigma * std::sqrt(3.0 / 11)) << t.rpm[r];
+  }
+  EXPECT_LT(std::sqrt(fit), 0.8 * sigma);
+  EXPECT_LT(fit, raw);
+  // The step stays as measured, the exact closure too.
+  EXPECT_EQ(report[1].degree, -1);
+  EXPECT_GT(report[1].reduced_chi2, 10);
+  EXPECT_EQ(report[2].degree, -1);
+  for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+    EXPECT_EQ(s.values[r][1], t.values[r][1]);
+    EXPECT_EQ(s.values[r][2], t.values[r][2]);
+    EXPECT_GE(s.values[r][3], 0.0);
+  }
+  EXPECT_GE(report[3].degree, 1);
+  // Degree 0 only: the line is then no polynomial the closure fits, and stays as measured.
+  EXPECT_EQ(smooth_in_frequency(t, e, 0, 1.0).values[5][3], t.values[5][3]);
+  EXPECT_THROW(smooth_in_frequency(t, e, 4, 1.0), std::invalid_argument);
+}
+
 int predict(const std::vector<std::string>& overrides, const fs::path& out) {
   PredictJob job;
   return testing::run_job_quietly(job, overrides, out);
@@ -206,6 +261,19 @@ TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
   EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string()}), 2);
   EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0"}),
             0);
+  // Smoothing: the smoothed table beside the prediction, what was smoothed in summary.json;
+  // without errors to weigh by, an input error.
+  ASSERT_EQ(with({"prediction/smoothing=polynomial"}), 0);
+  {
+    const io::Json smoothed = io::read_json((dir / "bad" / "summary.json").string());
+    EXPECT_EQ(smoothed["smoothing"]["mode"], "polynomial");
+    EXPECT_FALSE(smoothed["smoothing"]["closures"].empty());
+    EXPECT_TRUE(fs::exists(dir / "bad" / "closures_smoothed.csv"));
+    fs::remove_all(dir / "bad");
+  }
+  EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0",
+                  "prediction/smoothing=polynomial"}),
+            2);
   // A table calibrated for another channel: the calibration's parameters.prm beside it.
   std::ofstream(dir / "calibration" / "parameters.prm")
       << "subsection channel\n  set taper angle = 45\nend\n";

@@ -290,6 +290,27 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     EXPECT_NE(testing::read_text(dir / "referenced" / "report.md").find("read back from"),
               std::string::npos);
   }
+  // One of its frequencies: that one's runs alone.
+  {
+    std::vector<std::string> one = referenced;
+    one.push_back("sweep/frequencies=110");
+    ASSERT_EQ(verify(one, dir / "one"), 0);
+    const io::Json r = io::read_json((dir / "one" / "summary.json").string());
+    EXPECT_EQ(r["verification"]["runs"]["total"].get<int>(), 2);
+  }
+  // A calibration of another contact law: its runs' cache keys are not the reference's.
+  {
+    fs::copy(dir / "calibration", dir / "friction");
+    std::ofstream(dir / "friction" / "parameters.prm", std::ios::app)
+        << "subsection contact\n  set friction = 0.6\nend\n";
+    std::vector<std::string> b = referenced;
+    b.push_back("closures/table file=" + (dir / "friction" / table.filename()).string());
+    EXPECT_EQ(verify(b, dir / "bad"), 2);
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+  // Its own folder as the output: refused before anything is removed.
+  EXPECT_EQ(verify(referenced, dir / "out"), 2);
+  EXPECT_TRUE(fs::exists(dir / "out" / "verification.csv"));
   // A reference that cannot serve: a parameter error naming it, nothing written.
   for (const std::string& bad : std::vector<std::string>{
            "verification/dem reference=" + (dir / "nowhere").string(),     // no such folder
