@@ -437,7 +437,14 @@ double TwoLayerModel::relaxation_time(const Vector& h, Layer l) const {
   const double phi =
       l == small_layer ? c_.small_overburden_factor(volume(h, big_layer) / area_) : 1.0;
   const double D = phi * (l == big_layer ? c_.diffusion_big : c_.diffusion_small);
-  const double rate = phi * mobility(l) * earth_pressure(l) * volume(h, l) / area_ + D;
+  // The bottom layer's interface traction, (K_s - K_b) r h_b d ln h_s/dy per unit mass,
+  // spreads it with the diffusivity m_s (K_s - K_b) r g H_b more (its flux linearised).
+  const double interface_weight = l == small_layer
+                                      ? (earth_pressure(small_layer) - earth_pressure(big_layer)) *
+                                            c_.pressure_ratio() * volume(h, big_layer) / area_
+                                      : 0.0;
+  const double rate =
+      phi * mobility(l) * (earth_pressure(l) * volume(h, l) / area_ + interface_weight) + D;
   return rate > 0 ? length_ * length_ / rate : std::numeric_limits<double>::infinity();
 }
 

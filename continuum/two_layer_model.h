@@ -123,7 +123,7 @@ public:
   double energy(const Vector& h) const;
   double min_thickness(const Vector& h) const;
   /// L^2 / (m_l K_l g H_l + D_l), H_l the layer's mean thickness (m_s and D_s at the mean h_b;
-  /// without the interface traction's extra spreading of the bottom layer, so an upper bound):
+  /// the bottom layer's rate also m_s (K_s - K_b) r g H_b, its interface traction linearised):
   /// the diffusive time of the layer linearised about flat, the scale on which it approaches
   /// its steady state. Infinite for an immobile layer.
   double relaxation_time(const Vector& h, Layer l) const;

@@ -78,4 +78,16 @@ TEST(LayerDiagnostics, RelaxationTimeIsTheDiffusiveTimeOfTheLayer) {
   const double lambda = 0.3 * 0.8 * H + 0.01;
   EXPECT_NEAR(model.relaxation_time(h, small_layer), L * L / lambda, 1e-9 * L * L / lambda);
   EXPECT_TRUE(std::isinf(model.relaxation_time(h, big_layer))); // m_b = D_b = 0
+
+  // With each layer's own K the bottom layer's flux also carries its interface traction,
+  // -m_s (K_s - K_b) r g h_b dh_s/dy linearised about flat: a diffusivity (K_s - K_b) r H_b
+  // m_s more (docs/continuum.md); the top layer's stays m_b K_b H_b + D_b.
+  c.earth_pressure_big = 1.0, c.earth_pressure_small = 2.0, c.mobility_big = 0.2;
+  const double Hb = 0.4, r = c.pressure_ratio();
+  TwoLayerModel layered(L, 80, c);
+  const Vector hl = layered.make_state(Hb, H);
+  const double lambda_s = 0.3 * (2.0 * H + (2.0 - 1.0) * r * Hb) + 0.01;
+  EXPECT_NEAR(layered.relaxation_time(hl, small_layer), L * L / lambda_s, 1e-9 * L * L / lambda_s);
+  const double lambda_b = 0.2 * 1.0 * Hb + c.diffusion_big;
+  EXPECT_NEAR(layered.relaxation_time(hl, big_layer), L * L / lambda_b, 1e-9 * L * L / lambda_b);
 }
