@@ -226,7 +226,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   ranks::barrier();
   std::vector<FullRun> runs;
   for (double n : frequencies())
-    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0, {}, {}});
+    for (int seed = 1; seed <= seeds; ++seed) runs.push_back({n, seed, {}, {}, 0, 0, 0, {}});
   if (talk)
     std::printf("Ratchet verify: %zu frequencies x %d seed(s) of full DEM on %d rank(s), %g "
                 "cycles each, k_n = %g, dt = t_c/%d, cache %s\n",
@@ -291,7 +291,7 @@ std::vector<VerifyJob::FullRun> VerifyJob::run_dem_on_ranks(const JobOptions& op
   return runs;
 }
 
-DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
+DemSide VerifyJob::measured_dem_side(const std::vector<FullRun>& runs) const {
   const double cycles = prediction().observation_cycles;
   const int whole = static_cast<int>(std::floor(cycles + 1e-9));
   DemSide side;
@@ -303,7 +303,7 @@ DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
     const LayerProfile& model = nominal_.points[i].observed_profile;
     std::vector<double> sigma, small_centroid, big_centroid, gradient, kappa, between, within;
     std::vector<dem::LayerProfile> profiles;
-    for (FullRun& r : runs) {
+    for (const FullRun& r : runs) {
       if (r.rpm != f.rpm) continue;
       sigma.push_back(r.sigma);
       small_centroid.push_back(r.small_centroid);
@@ -314,10 +314,10 @@ DemSide VerifyJob::measured_dem_side(std::vector<FullRun>& runs) const {
       // checkpoint elsewhere: its sigma_s still counts, its profile and split are left out.
       const std::string checkpoint = (r.run.dir / "checkpoint.bin").string();
       try {
-        r.split = final_separation_split(checkpoint, e, cycles);
-        if (std::isfinite(r.split.between)) {
-          between.push_back(r.split.between);
-          within.push_back(r.split.within);
+        const SeparationSplit split = final_separation_split(checkpoint, e, cycles);
+        if (std::isfinite(split.between)) {
+          between.push_back(split.between);
+          within.push_back(split.within);
         }
       } catch (const std::exception&) {
         // the profile's note below says why

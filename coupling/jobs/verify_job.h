@@ -35,7 +35,6 @@ private:
     double sigma = 0;                            ///< sigma_s at the observation time
     double small_centroid = 0, big_centroid = 0; ///< y_s^c, y_b^c there
     PressureMeasure pressure;                    ///< P', kappa there (verification/pressure)
-    SeparationSplit split; ///< of its final checkpoint; NaN when that lies elsewhere
   };
   /// The full runs, dealt round-robin to the MPI ranks; every rank returns all of them (the
   /// others' read from the cache). Progress lines on rank 0.
@@ -45,7 +44,7 @@ private:
   /// sigma_s(t) cycle by cycle, and the profiles of each run's final checkpoint coarse-grained
   /// at the model's nodes (its grain volume per length over the model's width, the model's own
   /// definition of h; and the DEM's local thickness, volume over the kernel-weighted base area).
-  DemSide measured_dem_side(std::vector<FullRun>& runs) const;
+  DemSide measured_dem_side(const std::vector<FullRun>& runs) const;
   /// history.csv: sigma_s(t) per frequency, cycle by cycle, model against the seeds' mean.
   std::string history_csv(const DemSide& dem) const;
   /// profiles.csv: h_b(y), h_s(y) per frequency at the observation time, the model's against
