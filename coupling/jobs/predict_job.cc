@@ -113,8 +113,8 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
   } catch (const std::invalid_argument& e) {
     throw ParameterError(e.what());
   }
-  if (prediction_.smoothing != "none" && errors_path_.empty())
-    throw ParameterError("prediction/smoothing = " + prediction_.smoothing +
+  if (prediction_.smoothing.on() && errors_path_.empty())
+    throw ParameterError("prediction/smoothing = " + prediction_.smoothing.mode +
                          " weighs each closure by its errors, but there are none (no "
                          "calibration.csv beside " +
                          table_path_ + " and prediction/errors file is empty; allowed: none)");
@@ -159,13 +159,14 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   std::printf("Ratchet %s predict: %zu frequencies, observation at %g cycles, %d resamples\n",
               kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
   // The smoothed table replaces the measured one for the nominal curve (and for whatever a
-  // derived job reruns of case_); the resamples are drawn from the measured one, then smoothed.
-  const bool smoothing = prediction_.smoothing != "none";
+  // derived job reruns of case_), with a row at each frequency run; the resamples are drawn
+  // from the measured one, then smoothed.
+  const bool smoothing = prediction_.smoothing.on();
   const double density_ratio = case_.closures.values.density_ratio;
   std::vector<SmoothedClosure> smoothed;
   if (smoothing) {
-    const ClosureRows rows = smooth_in_frequency(table_, errors_, prediction_.smoothing_degree,
-                                                 density_ratio, &smoothed);
+    const ClosureRows rows = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree,
+                                                 density_ratio, &smoothed, frequencies_);
     const std::string csv = closure_rows_csv(rows);
     out.write("closures_smoothed.csv", csv);
     try {
@@ -198,7 +199,8 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
       rows = resample(table_, errors_, case_.closures.values,
                       static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
       if (smoothing)
-        rows = smooth_in_frequency(rows, errors_, prediction_.smoothing_degree, density_ratio);
+        rows = smooth_in_frequency(rows, errors_, prediction_.smoothing.degree, density_ratio,
+                                   nullptr, frequencies_);
     } catch (const std::invalid_argument& e) { // closures the model cannot take
       failures.push_back(std::string(name) + ": " + e.what());
       continue;
@@ -254,14 +256,10 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   j["frequencies"] = frequencies_;
   j["observation_cycles"] = prediction_.observation_cycles;
   j["earth_pressure"] = case_.earth_pressure_in_use(frequencies_);
-  j["smoothing"] = {{"mode", prediction_.smoothing}, {"degree", prediction_.smoothing_degree}};
+  j["smoothing"] = {{"mode", prediction_.smoothing.mode}, {"degree", prediction_.smoothing.degree}};
   if (smoothing) {
     io::Json list = io::Json::array();
-    for (const SmoothedClosure& s : smoothed)
-      list.push_back({{"closure", s.name},
-                      {"degree", s.degree},
-                      {"reduced_chi2", std::isfinite(s.reduced_chi2) ? io::Json(s.reduced_chi2)
-                                                                     : io::Json(nullptr)}});
+    for (const SmoothedClosure& s : smoothed) list.push_back(s.json());
     j["smoothing"]["closures"] = list;
   }
   j["optimal_frequency_steady"] = estimate(nominal.best_steady, best_steady);

@@ -81,7 +81,7 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
                          "observed: nothing has happened at t = 0 (allowed: (0, 1e7] cycles, "
                          "or objective = steady)");
   const std::vector<CalibratedScene> scenes = read_calibrated_scenes(tables_);
-  families_ = calibration_families(scenes);
+  families_ = calibration_families(scenes, design_.smoothing, case_.sweep.frequencies);
 
   frequencies_ = case_.sweep.frequencies;
   if (frequencies_.empty()) { // every frequency of every table
@@ -361,7 +361,8 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
     out.write(
         "closures_family_" + std::to_string(f + 1) + ".csv",
         "# The closure tables of one calibrated scene by taper angle, as 'ratchet sweep' "
-        "interpolates them: " +
+        "interpolates them" +
+            std::string(design_.smoothing.on() ? " (smoothed in N at each angle)" : "") + ": " +
             [&] {
               std::string t;
               for (const auto& s : families_[f].tables) t += (t.empty() ? "" : ", ") + s;
@@ -385,6 +386,19 @@ Status SweepJob::run(OutputFolder& out, const JobOptions& opt) {
   j["dropped_closures"] = dropped;
   j["objective"] = design_.objective;
   j["observation_cycles"] = design_.observation_cycles;
+  j["smoothing"] = {{"mode", design_.smoothing.mode}, {"degree", design_.smoothing.degree}};
+  if (design_.smoothing.on()) {
+    io::Json list = io::Json::array();
+    for (std::size_t f = 0; f < families_.size(); ++f)
+      for (const CalibrationFamily::AngleSmoothing& a : families_[f].smoothing)
+        for (const SmoothedClosure& s : a.closures) {
+          io::Json entry = s.json();
+          entry["family"] = f + 1;
+          entry["taper_angle"] = a.taper_angle;
+          list.push_back(entry);
+        }
+    j["smoothing"]["closures"] = list;
+  }
   j["designs"] = designs_.size();
   j["frequencies"] = frequencies_;
   j["points"] = {{"covered", covered_points_}, {"outside", outside_points_}};

@@ -27,15 +27,7 @@ void PredictionParameters::declare(ParameterRegistry& r) {
   r.add_text("errors file", errors_file,
              "calibration.csv of 'ratchet calibrate' with the closures' standard errors; empty: "
              "calibration.csv beside closures/table file (none there: no resampling).");
-  r.add_choice("smoothing", smoothing, {"none", "polynomial"},
-               "none: each closure as measured at each N, linear between. polynomial: each "
-               "closure replaced by the lowest-degree polynomial in N (up to smoothing degree, "
-               "with 2 degrees of freedom left) that describes it within its errors (weighted "
-               "least squares, chi2/dof <= 1 + 2 sqrt(2/dof)), or kept as measured where none "
-               "does; each resampled table is smoothed the same way. Needs the errors file. "
-               "closures_smoothed.csv and summary.json say what was smoothed.");
-  r.add("smoothing degree", smoothing_degree, "-", 0, 3,
-        "Highest polynomial degree of prediction/smoothing = polynomial.");
+  smoothing.declare(r, "prediction");
 }
 
 namespace {

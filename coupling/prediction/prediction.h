@@ -9,6 +9,7 @@
 #include "coupling/base/parameter_registry.h"
 #include "coupling/continuum_case.h"
 #include "coupling/continuum_run.h"
+#include "coupling/prediction/closure_smoothing.h"
 
 #include <cmath>
 #include <functional>
@@ -22,8 +23,7 @@ struct PredictionParameters {
   int resamples = 16;             ///< resampled tables for the uncertainty (0: none)
   int seed = 1;                   ///< of the resampling
   std::string errors_file;        ///< calibration.csv; empty: the one beside the table
-  std::string smoothing = "none"; ///< none | polynomial: the closures smoothed in N
-  int smoothing_degree = 2;       ///< the polynomials' highest degree
+  SmoothingParameters smoothing;  ///< the closures smoothed in N
   void declare(ParameterRegistry& r);
 };
 

@@ -133,7 +133,9 @@ std::vector<std::string> scene_settings(const Experiment& e) {
   return s;
 }
 
-std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes) {
+std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes,
+                                                    const SmoothingParameters& smoothing,
+                                                    const std::vector<double>& frequencies) {
   std::vector<CalibrationFamily> families;
   std::vector<std::vector<std::size_t>> members;
   for (std::size_t k = 0; k < scenes.size(); ++k) {
@@ -142,7 +144,7 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
            !scene_difference(scenes[k].experiment, families[f].scene).empty())
       ++f;
     if (f == families.size())
-      families.push_back({scenes[k].experiment, {}, {}, {}, {}, {}}), members.emplace_back();
+      families.push_back({scenes[k].experiment, {}, {}, {}, {}, {}, {}}), members.emplace_back();
     members[f].push_back(k);
   }
   for (std::size_t f = 0; f < families.size(); ++f) {
@@ -150,17 +152,30 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
     // Every row of every table, keyed (angle, N): tables at one angle add frequencies.
     struct Row {
       double angle, rpm;
-      std::vector<double> values;
+      std::vector<double> values, errors; // errors: only when smoothing
       std::size_t table;
     };
-    std::vector<ClosureRows> read;
+    std::vector<ClosureRows> read, read_errors;
     for (std::size_t k : members[f]) {
+      const std::string& path = scenes[k].table_path;
       try {
-        read.push_back(read_closure_rows(scenes[k].table_path));
+        read.push_back(read_closure_rows(path));
       } catch (const std::invalid_argument& e) {
         throw ParameterError(std::string(e.what()) +
                              " ('ratchet sweep' reads the per-angle tables of 'ratchet "
                              "calibrate', not a merged one)");
+      }
+      if (!smoothing.on()) continue;
+      const fs::path errors = fs::path(path).parent_path() / "calibration.csv";
+      if (!fs::is_regular_file(errors))
+        throw ParameterError("design sweep/smoothing = " + smoothing.mode +
+                             " weighs each closure by its errors, but closure table " + path +
+                             " has no calibration.csv beside it (allowed: none)");
+      try {
+        read_errors.push_back(read_closure_errors(errors.string(), read.back()));
+      } catch (const std::invalid_argument& e) {
+        throw ParameterError(std::string(e.what()) + " (design sweep/smoothing = " +
+                             smoothing.mode + " needs each table's errors; allowed: none)");
       }
     }
     // The closures every table of the family has; one that some lack is dropped (the model
@@ -188,9 +203,11 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
                                                  t.columns.begin()));
       const double angle = s.experiment.channel.taper_angle_deg;
       for (std::size_t r = 0; r < t.rpm.size(); ++r) {
-        std::vector<double> values;
+        std::vector<double> values, errors;
         for (std::size_t c : index) values.push_back(t.values[r][c]);
-        rows.push_back({angle, t.rpm[r], values, family.tables.size()});
+        if (smoothing.on())
+          for (std::size_t c : index) errors.push_back(read_errors[i].values[r][c]);
+        rows.push_back({angle, t.rpm[r], values, errors, family.tables.size()});
       }
       family.tables.push_back(s.table_path);
       if (std::none_of(family.taper_angles.begin(), family.taper_angles.end(),
@@ -201,18 +218,41 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
     std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
       return a.angle != b.angle ? a.angle < b.angle : a.rpm < b.rpm;
     });
+    for (std::size_t r = 1; r < rows.size(); ++r)
+      if (same(rows[r].angle, rows[r - 1].angle) && same(rows[r].rpm, rows[r - 1].rpm))
+        throw ParameterError("closure tables " + family.tables[rows[r - 1].table] + " and " +
+                             family.tables[rows[r].table] +
+                             " both hold the same scene at taper angle " +
+                             format_number(rows[r].angle) + " degrees and " +
+                             format_number(rows[r].rpm) + " rpm: give one of them");
+    // Smoothed in N at each angle, over the frequencies of all its tables, as predict smooths
+    // one table: a design at a calibrated angle gets predict's closures.
+    if (smoothing.on()) {
+      std::vector<Row> smoothed_rows;
+      for (std::size_t begin = 0; begin < rows.size();) {
+        std::size_t end = begin;
+        while (end < rows.size() && same(rows[end].angle, rows[begin].angle)) ++end;
+        ClosureRows values{columns, {}, {}}, errors{columns, {}, {}};
+        for (std::size_t r = begin; r < end; ++r) {
+          values.rpm.push_back(rows[r].rpm), values.values.push_back(rows[r].values);
+          errors.rpm.push_back(rows[r].rpm), errors.values.push_back(rows[r].errors);
+        }
+        family.smoothing.push_back({rows[begin].angle, {}});
+        values =
+            smooth_in_frequency(values, errors, smoothing.degree, family.scene.grains.density_ratio,
+                                &family.smoothing.back().closures, frequencies);
+        for (std::size_t r = 0; r < values.rpm.size(); ++r)
+          smoothed_rows.push_back({rows[begin].angle, values.rpm[r], values.values[r], {}, 0});
+        begin = end;
+      }
+      rows = smoothed_rows;
+    }
     std::ostringstream csv;
     csv << "frequency,taper_angle";
     for (const auto& c : columns) csv << "," << c;
     csv << "\n";
     char text[64];
     for (std::size_t r = 0; r < rows.size(); ++r) {
-      if (r > 0 && same(rows[r].angle, rows[r - 1].angle) && same(rows[r].rpm, rows[r - 1].rpm))
-        throw ParameterError("closure tables " + family.tables[rows[r - 1].table] + " and " +
-                             family.tables[rows[r].table] +
-                             " both hold the same scene at taper angle " +
-                             format_number(rows[r].angle) + " degrees and " +
-                             format_number(rows[r].rpm) + " rpm: give one of them");
       std::snprintf(text, sizeof text, "%.17g,%.17g", rows[r].rpm, rows[r].angle);
       csv << text;
       for (double v : rows[r].values) {

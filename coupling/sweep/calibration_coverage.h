@@ -9,6 +9,7 @@
 
 #include "continuum/closures.h"
 #include "coupling/experiment.h"
+#include "coupling/prediction/closure_smoothing.h"
 
 #include <string>
 #include <vector>
@@ -46,12 +47,24 @@ struct CalibrationFamily {
   /// Closures some of its tables lack, left out of the merged table (the case's constants
   /// stand in for them at every angle).
   std::vector<std::string> dropped_columns;
+  /// How each closure was smoothed in N at each angle (empty: not smoothed).
+  struct AngleSmoothing {
+    double taper_angle;
+    std::vector<SmoothedClosure> closures;
+  };
+  std::vector<AngleSmoothing> smoothing;
 };
 
 /// The families of the scenes; tables of one scene at one angle add their frequencies, and
-/// the merged table keeps the closures all of them have. Throws ParameterError when two
-/// tables of one family hold the same angle and frequency.
-std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes);
+/// the merged table keeps the closures all of them have. With `smoothing` on, each angle's
+/// closures are smoothed in N over all its frequencies (smooth_in_frequency) with the errors
+/// of calibration.csv beside each table, and tabulated also at each of `frequencies` inside
+/// the angle's range (the sweep's, so that it sees the polynomial there). Throws
+/// ParameterError when two tables of one family hold the same angle and frequency, or errors
+/// to smooth with are missing.
+std::vector<CalibrationFamily> calibration_families(const std::vector<CalibratedScene>& scenes,
+                                                    const SmoothingParameters& smoothing,
+                                                    const std::vector<double>& frequencies = {});
 
 /// Whether a design point (its experiment, the frequency) is covered: the index of its family
 /// and "" , or -1 and why not.

@@ -40,6 +40,7 @@ void DesignSpaceParameters::declare(ParameterRegistry& r) {
              "More calibrations' closures.csv (comma-separated), beside closures/table file "
              "(--closures); each with the calibration's parameters.prm beside it. Tables of "
              "one scene at several taper angles are interpolated linearly in alpha.");
+  smoothing.declare(r, "design sweep");
 }
 
 std::string Design::label() const {

@@ -8,6 +8,7 @@
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/experiment.h"
+#include "coupling/prediction/closure_smoothing.h"
 
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct DesignSpaceParameters {
   std::string objective = "observed"; ///< observed | steady: which sigma_s ranks designs
   std::string closure_tables;         ///< more closure tables (comma-separated)
   double observation_cycles = 60;     ///< as prediction/observation cycles
+  SmoothingParameters smoothing;      ///< each table smoothed in N, as prediction/smoothing
   void declare(ParameterRegistry& r);
 };
 

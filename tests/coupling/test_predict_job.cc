@@ -206,6 +206,20 @@ TEST(ClosureSmoothing, KeepsWhatAPolynomialDescribesAndOnlyThat) {
     EXPECT_GE(s.values[r][3], 0.0);
   }
   EXPECT_GE(report[3].degree, 1);
+  // Rows at more frequencies: inside the range one each (102.5; 85 is the table's, 140 beyond
+  // it, never extrapolated), the table's rows unchanged by them (the fit is the table's), the
+  // polynomial at 102.5 as close to the truth as at the nodes, the step as the model
+  // interpolates it, on the line between its neighbours (0.01 at 100, 0.3 at 105 rpm).
+  const ClosureRows more = smooth_in_frequency(t, e, 2, 1.0, nullptr, {140, 102.5, 85});
+  ASSERT_EQ(more.rpm.size(), t.rpm.size() + 1);
+  ASSERT_EQ(more.rpm[5], 102.5);
+  for (std::size_t r = 0; r < t.rpm.size(); ++r) {
+    const std::size_t m = r < 5 ? r : r + 1;
+    EXPECT_EQ(more.rpm[m], t.rpm[r]);
+    EXPECT_EQ(more.values[m], s.values[r]) << t.rpm[r];
+  }
+  EXPECT_NEAR(more.values[5][0], quadratic(102.5), 3 * 2 * sigma * std::sqrt(3.0 / 11));
+  EXPECT_NEAR(more.values[5][1], 0.155, 1e-15);
   // Degree 0 only: the line is then no polynomial the closure fits, and stays as measured.
   EXPECT_EQ(smooth_in_frequency(t, e, 0, 1.0).values[5][3], t.values[5][3]);
   EXPECT_THROW(smooth_in_frequency(t, e, 4, 1.0), std::invalid_argument);
@@ -259,11 +273,15 @@ TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
   // Resampling without errors.
   fs::copy_file(table, dir / "alone.csv");
   EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string()}), 2);
+  // ... and smoothing without errors (the default smooths: prediction/smoothing = none).
   EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0"}),
+            2);
+  EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0",
+                  "prediction/smoothing=none"}),
             0);
-  // Smoothing: the smoothed table beside the prediction, what was smoothed in summary.json;
-  // without errors to weigh by, an input error.
-  ASSERT_EQ(with({"prediction/smoothing=polynomial"}), 0);
+  // Smoothing (the default): the smoothed table beside the prediction, what was smoothed in
+  // summary.json.
+  ASSERT_EQ(with({}), 0);
   {
     const io::Json smoothed = io::read_json((dir / "bad" / "summary.json").string());
     EXPECT_EQ(smoothed["smoothing"]["mode"], "polynomial");
@@ -271,9 +289,6 @@ TEST(PredictJob, AnswersWithAnOptimumAndItsSpreadAndRejectsBadInputs) {
     EXPECT_TRUE(fs::exists(dir / "bad" / "closures_smoothed.csv"));
     fs::remove_all(dir / "bad");
   }
-  EXPECT_EQ(with({"closures/table file=" + (dir / "alone.csv").string(), "prediction/resamples=0",
-                  "prediction/smoothing=polynomial"}),
-            2);
   // A table calibrated for another channel: the calibration's parameters.prm beside it.
   std::ofstream(dir / "calibration" / "parameters.prm")
       << "subsection channel\n  set taper angle = 45\nend\n";

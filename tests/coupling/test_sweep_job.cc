@@ -9,6 +9,8 @@
 #include "coupling/io/json.h"
 #include "coupling/jobs/predict_job.h"
 #include "coupling/jobs/sweep_job.h"
+#include "coupling/prediction/closure_smoothing.h"
+#include "coupling/prediction/prediction.h"
 #include "coupling/sweep/calibration_coverage.h"
 #include "coupling/sweep/design_space.h"
 #include "coupling/sweep/paper_findings.h"
@@ -107,7 +109,9 @@ TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
   const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_coverage";
   fs::remove_all(dir);
   const fs::path t60 = calibration_at(dir / "a60", 60, 1), t75 = calibration_at(dir / "a75", 75, 2);
-  const auto families = calibration_families(read_calibrated_scenes({t75.string(), t60.string()}));
+  const SmoothingParameters raw{"none", 2}; // the tables as measured
+  const auto families =
+      calibration_families(read_calibrated_scenes({t75.string(), t60.string()}), raw);
   ASSERT_EQ(families.size(), 1u); // one scene, two angles
   EXPECT_EQ(families[0].taper_angles, (std::vector<double>{60, 75}));
   // Linear in alpha: half-way the push is the mean of 1x and 2x the 60-degree table's.
@@ -155,14 +159,15 @@ TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
     std::getline(in, row);
     in.close();
     std::ofstream(more) << header << "\n125" << row.substr(row.find(',')) << "\n";
-    const auto wider = calibration_families(read_calibrated_scenes({t60.string(), more.string()}));
+    const auto wider =
+        calibration_families(read_calibrated_scenes({t60.string(), more.string()}), raw);
     ASSERT_EQ(wider.size(), 1u);
     EXPECT_EQ(coverage(wider, base, 125).family, 0);
     EXPECT_EQ(coverage(wider, base, 122).family, 0);
     EXPECT_EQ(coverage(families, base, 125).family, -1);
   }
   // Two tables of one scene and angle; a table without its parameters.prm; other columns.
-  EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), t60.string()})),
+  EXPECT_THROW(calibration_families(read_calibrated_scenes({t60.string(), t60.string()}), raw),
                ParameterError);
   fs::create_directories(dir / "bare");
   fs::copy_file(t60, dir / "bare" / "closures.csv");
@@ -170,13 +175,122 @@ TEST(CalibrationCoverage, TablesAtTwoAnglesInterpolateAndEveryMissIsNamed) {
   // A table with fewer closures: the family keeps only those all its tables have.
   const fs::path narrow = calibration_at(dir / "narrow", 75, 1);
   std::ofstream(narrow) << "frequency,wall_force_big\n90,0.01\n120,0.02\n";
-  const auto common = calibration_families(read_calibrated_scenes({t60.string(), narrow.string()}));
+  const auto common =
+      calibration_families(read_calibrated_scenes({t60.string(), narrow.string()}), raw);
   ASSERT_EQ(common.size(), 1u);
   EXPECT_EQ(common[0].dropped_columns.size(), 6u); // all but wall_force_big
   continuum::ClosureValues constants;
   constants.mobility_big = 123;
   EXPECT_EQ(common[0].table.at(100, 60, constants).mobility_big, 123);
   EXPECT_NEAR(common[0].table.at(90, 75, constants).wall_force_big, 0.01, 1e-15);
+}
+
+/// Sets one closure of a table written by calibration_at (column 1: wall_force_big) at `rpm`.
+void set_closure(const fs::path& table, double rpm, std::size_t column, double value) {
+  std::istringstream in(testing::read_text(table));
+  std::ostringstream out;
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    if (std::stod(cells[0]) == rpm) cells.at(column) = std::to_string(value);
+    for (std::size_t k = 0; k < cells.size(); ++k) out << (k ? "," : "") << cells[k];
+    out << "\n";
+  }
+  std::ofstream(table) << out.str();
+}
+
+/// The merged table's rows at one taper angle, as numbers (frequency first).
+std::vector<std::vector<double>> merged_rows(const CalibrationFamily& f, double angle) {
+  std::istringstream in(f.merged_csv);
+  std::string line;
+  std::getline(in, line); // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+    if (v.at(1) != angle) continue;
+    v.erase(v.begin() + 1); // the angle
+    rows.push_back(v);
+  }
+  return rows;
+}
+
+TEST(CalibrationCoverage, EachAngleIsSmoothedInNOverItsTablesAsPredictSmoothsOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ratchet_sweep_smoothing";
+  fs::remove_all(dir);
+  const fs::path t60 = calibration_at(dir / "a60", 60, 1), t75 = calibration_at(dir / "a75", 75, 2);
+  // calibration_folder.h: wall_force_big = 0.02 (N - 80)/40 with an error of 5 %. At 105 rpm
+  // the truth is 0.0125 +- 0.000625; one measurement there three errors off.
+  const double truth = 0.0125, error = 0.000625;
+  set_closure(t60, 105, 1, truth + 3 * error);
+  const SmoothingParameters smooth; // the default: polynomial, degree 2
+  ASSERT_TRUE(smooth.on());
+  const auto scenes = read_calibrated_scenes({t60.string(), t75.string()});
+  const auto families = calibration_families(scenes, smooth);
+  ASSERT_EQ(families.size(), 1u);
+  ASSERT_EQ(families[0].smoothing.size(), 2u); // each angle on its own
+  EXPECT_EQ(families[0].smoothing[0].taper_angle, 60);
+  EXPECT_EQ(families[0].smoothing[0].closures.size(), 7u);
+
+  // At 60 degrees the family holds exactly what predict makes of the table (one angle, one
+  // table: the same fit of the same numbers).
+  const ClosureRows rows = read_closure_rows(t60.string());
+  const ClosureRows predicts = smooth_in_frequency(
+      rows, read_closure_errors((dir / "a60" / "calibration.csv").string(), rows), smooth.degree,
+      scenes[0].experiment.grains.density_ratio);
+  const auto merged = merged_rows(families[0], 60);
+  ASSERT_EQ(merged.size(), rows.rpm.size());
+  for (std::size_t r = 0; r < merged.size(); ++r) {
+    EXPECT_EQ(merged[r][0], rows.rpm[r]);
+    for (std::size_t c = 0; c < rows.columns.size(); ++c)
+      EXPECT_EQ(merged[r][c + 1], predicts.values[r][c]) << rows.columns[c] << " " << rows.rpm[r];
+  }
+  // The outlier is pulled to the line through the other six: a linear fit moves it by its
+  // leverage (about 1/7 + 0.02 at the middle of seven points) times 3 errors, so it ends
+  // within one error of the truth; as measured it stays 3 off.
+  const double smoothed = families[0].table.at(105, 60, {}).wall_force_big;
+  EXPECT_LT(std::abs(smoothed - truth), error) << smoothed;
+  const auto raw = calibration_families(scenes, SmoothingParameters{"none", 2});
+  EXPECT_NEAR(raw[0].table.at(105, 60, {}).wall_force_big, truth + 3 * error, 1e-9);
+
+  // A second table at 60 degrees (125 rpm, on the truth) is smoothed with the first: one fit
+  // over the eight frequencies, which moves the 105-rpm value (one more point to pool).
+  {
+    const fs::path more = calibration_at(dir / "a60more", 60, 1);
+    const double g = (125 - 80) / 40.0;
+    const double v[7] = {0.02 * g, 0.012 * g, 1.0 * g, 0.5 * g * g, 0.02, 0.02, 0.9};
+    std::ofstream t(more), e(dir / "a60more" / "calibration.csv");
+    const std::string header =
+        testing::read_text(t60).substr(0, testing::read_text(t60).find('\n'));
+    t << header << "\n125";
+    e << "frequency";
+    for (std::size_t c = 0; c < rows.columns.size(); ++c) e << "," << rows.columns[c] << "_error";
+    e << "\n125";
+    for (double x : v) t << "," << x, e << "," << 0.05 * x;
+    t << "\n", e << "\n";
+  }
+  const auto wider = calibration_families(
+      read_calibrated_scenes({t60.string(), (dir / "a60more" / "closures.csv").string()}), smooth);
+  ASSERT_EQ(wider[0].smoothing.size(), 1u);
+  const double pooled = wider[0].table.at(105, 60, {}).wall_force_big;
+  EXPECT_NE(pooled, smoothed);
+  EXPECT_LT(std::abs(pooled - truth), error) << pooled;
+  EXPECT_EQ(merged_rows(wider[0], 60).size(), 8u);
+
+  // No errors beside a table: smoothing refuses it, naming the parameter; raw takes it.
+  fs::remove(dir / "a75" / "calibration.csv");
+  try {
+    calibration_families(scenes, smooth);
+    ADD_FAILURE() << "a table without errors was smoothed";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("design sweep/smoothing"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(calibration_families(scenes, SmoothingParameters{"none", 2}));
 }
 
 DesignResult curve(Design d, std::vector<double> sigma, double best_rpm) {
@@ -334,6 +448,15 @@ TEST(SweepJob, PerLayerEarthPressureComesFromTheTables) {
       out << line << (header ? ",earth_pressure_big,earth_pressure_small" : ",1.1,2.5") << "\n";
     in.close();
     std::ofstream(with_k) << out.str();
+    // ... and their errors, which the smoothing weighs by.
+    std::ifstream errors_in(dir / "k" / "calibration.csv");
+    std::stringstream errors;
+    for (bool header = true; std::getline(errors_in, line); header = false)
+      errors << line
+             << (header ? ",earth_pressure_big_error,earth_pressure_small_error" : ",0.05,0.1")
+             << "\n";
+    errors_in.close();
+    std::ofstream(dir / "k" / "calibration.csv") << errors.str();
   }
   auto sweep = [&](const fs::path& table, const std::string& model, const fs::path& out) {
     SweepJob job;
