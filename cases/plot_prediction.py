@@ -50,8 +50,11 @@ def main():
             sd = best.get("resampled_sd")
             text = f"N_opt = {best['nominal']:.1f}" + (f" ± {sd:.1f}" if sd else "") + " rpm"
             top.axvline(best["nominal"], color=colour, linestyle="--", linewidth=1)
-            top.annotate(text, (best["nominal"], 0.02), xycoords=("data", "axes fraction"),
-                         color=colour, rotation=90, ha="right", va="bottom", fontsize=8)
+            # steady at the foot of the line, observed at its head: both may be one N
+            steady = key == "sigma_steady"
+            top.annotate(text, (best["nominal"], 0.02 if steady else 0.98),
+                         xycoords=("data", "axes fraction"), color=colour, rotation=90,
+                         ha="right", va="bottom" if steady else "top", fontsize=8)
     top.set_ylabel("bulk segregation index σ_s")
     top.legend(loc="best", fontsize=8)
     top.set_title("calibrated continuum model (band: 16-84 % of resampled closures)",

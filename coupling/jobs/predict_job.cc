@@ -160,11 +160,13 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
               kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
   // The smoothed table replaces the measured one for the nominal curve (and for whatever a
   // derived job reruns of case_), with a row at each frequency run; the resamples are drawn
-  // from the measured one, then smoothed.
+  // around the smoothed table, then smoothed again (resample_smoothed).
   const bool smoothing = prediction_.smoothing.on();
   const double density_ratio = case_.closures.values.density_ratio;
   std::vector<SmoothedClosure> smoothed;
+  ClosureRows centre = table_; // what the resamples are drawn around
   if (smoothing) {
+    centre = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree, density_ratio);
     const ClosureRows rows = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree,
                                                  density_ratio, &smoothed, frequencies_);
     const std::string csv = closure_rows_csv(rows);
@@ -196,11 +198,10 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
     std::snprintf(name, sizeof name, "resamples/closures_%04d.csv", k);
     ClosureRows rows;
     try {
-      rows = resample(table_, errors_, case_.closures.values,
-                      static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k);
-      if (smoothing)
-        rows = smooth_in_frequency(rows, errors_, prediction_.smoothing.degree, density_ratio,
-                                   nullptr, frequencies_);
+      const auto seed = static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k;
+      rows = smoothing ? resample_smoothed(centre, errors_, case_.closures.values, seed,
+                                           prediction_.smoothing.degree, frequencies_)
+                       : resample(table_, errors_, case_.closures.values, seed);
     } catch (const std::invalid_argument& e) { // closures the model cannot take
       failures.push_back(std::string(name) + ": " + e.what());
       continue;

@@ -81,15 +81,19 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
                          "observed: nothing has happened at t = 0 (allowed: (0, 1e7] cycles, "
                          "or objective = steady)");
   const std::vector<CalibratedScene> scenes = read_calibrated_scenes(tables_);
-  families_ = calibration_families(scenes, design_.smoothing, case_.sweep.frequencies);
-
   frequencies_ = case_.sweep.frequencies;
   if (frequencies_.empty()) { // every frequency of every table
     std::set<double> all;
-    for (const CalibratedScene& s : scenes)
-      for (double n : read_closure_rows(s.table_path).rpm) all.insert(n);
+    try {
+      for (const CalibratedScene& s : scenes)
+        for (double n : read_closure_rows(s.table_path).rpm) all.insert(n);
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(e.what());
+    }
     frequencies_.assign(all.begin(), all.end());
   }
+  // Smoothed, each angle's table also holds the polynomial at every frequency the sweep runs.
+  families_ = calibration_families(scenes, design_.smoothing, frequencies_);
 
   designs_.clear();
   covered_points_ = outside_points_ = 0;

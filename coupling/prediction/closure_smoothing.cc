@@ -106,4 +106,12 @@ ClosureRows smooth_in_frequency(const ClosureRows& table, const ClosureRows& err
   return smoothed;
 }
 
+ClosureRows resample_smoothed(const ClosureRows& centre, const ClosureRows& errors,
+                              const continuum::ClosureValues& constants, unsigned long long seed,
+                              int max_degree, const std::vector<double>& at,
+                              std::vector<SmoothedClosure>* report) {
+  return smooth_in_frequency(resample(centre, errors, constants, seed), errors, max_degree,
+                             constants.density_ratio, report, at);
+}
+
 } // namespace ratchet

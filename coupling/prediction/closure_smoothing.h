@@ -9,6 +9,7 @@
 // independent short runs leave in each closure; the resampled tables are smoothed the same
 // way, so that the uncertainty band is that of the smoothed model.
 
+#include "continuum/closures.h"
 #include "coupling/base/parameter_registry.h"
 #include "coupling/io/json.h"
 
@@ -53,5 +54,17 @@ ClosureRows smooth_in_frequency(const ClosureRows& table, const ClosureRows& err
                                 double density_ratio,
                                 std::vector<SmoothedClosure>* report = nullptr,
                                 const std::vector<double>& at = {});
+
+/// One resampled table of the smoothed model, a parametric bootstrap: drawn by `resample`
+/// around `centre`, the smoothed table at the measured frequencies (smooth_in_frequency of the
+/// measurements without `at`), then smoothed as the measurements were, with rows at `at`.
+/// Drawing around the measurements instead would give each draw twice their scatter, so that
+/// the chi2 test would turn down the polynomial that describes the measurements in about half
+/// the draws and the band would be that of the table as measured. A closure kept as measured
+/// is drawn around its measurements, as without smoothing.
+ClosureRows resample_smoothed(const ClosureRows& centre, const ClosureRows& errors,
+                              const continuum::ClosureValues& constants, unsigned long long seed,
+                              int max_degree, const std::vector<double>& at = {},
+                              std::vector<SmoothedClosure>* report = nullptr);
 
 } // namespace ratchet

@@ -225,6 +225,39 @@ TEST(ClosureSmoothing, KeepsWhatAPolynomialDescribesAndOnlyThat) {
   EXPECT_THROW(smooth_in_frequency(t, e, 4, 1.0), std::invalid_argument);
 }
 
+// The smoothed model's uncertainty is a parametric bootstrap: tables drawn around the
+// smoothed one have the measurements' scatter about a polynomial, so the chi2 test keeps the
+// polynomial in about 95 % of them (its threshold is about the 95th percentile). Drawn around
+// the measurements, a draw adds its scatter to theirs (chi2/dof about 1 + the measurements'
+// own, against a threshold of 1 + 2 sqrt(2/8) = 2 at degree 2) and keeps it less often.
+TEST(ClosureSmoothing, ResamplesOfTheSmoothedModelKeepItsPolynomial) {
+  ClosureRows t, e;
+  t.columns = e.columns = {"wall_force_big"};
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const double sigma = 0.002;
+  for (double n = 80; n <= 130; n += 5) {
+    t.rpm.push_back(n), e.rpm.push_back(n);
+    t.values.push_back({0.02 + 4e-4 * (n - 80) + 1e-5 * (n - 105) * (n - 105) + sigma * z(rng)});
+    e.values.push_back({sigma});
+  }
+  std::vector<SmoothedClosure> report;
+  const ClosureRows centre = smooth_in_frequency(t, e, 2, 1.0, &report);
+  ASSERT_GE(report[0].degree, 0);
+  continuum::ClosureValues constants;
+  const int draws = 40;
+  int kept = 0, kept_around_measurements = 0;
+  for (int k = 0; k < draws; ++k) {
+    resample_smoothed(centre, e, constants, 1000 + k, 2, {}, &report);
+    kept += report[0].degree >= 0;
+    smooth_in_frequency(resample(t, e, constants, 1000 + k), e, 2, 1.0, &report);
+    kept_around_measurements += report[0].degree >= 0;
+  }
+  // Binomial(40, 0.95): 38 +- 1.4, so at least 32 by far.
+  EXPECT_GE(kept, 32) << kept;
+  EXPECT_LT(kept_around_measurements, kept);
+}
+
 int predict(const std::vector<std::string>& overrides, const fs::path& out) {
   PredictJob job;
   return testing::run_job_quietly(job, overrides, out);
