@@ -18,6 +18,9 @@ namespace ratchet::continuum {
 namespace {
 /// The closures a table can hold, in the order of column_names() and kClosureRanges.
 constexpr std::size_t kClosureColumns = 17;
+/// Indices of K, K_b and K_s in column_names().
+constexpr int kEarthPressureColumn = 7, kEarthPressureBigColumn = 15,
+              kEarthPressureSmallColumn = 16;
 double& closure_field(ClosureValues& v, int column) {
   double* fields[kClosureColumns] = {&v.wall_force_big,
                                      &v.wall_force_small,
@@ -229,7 +232,7 @@ ClosureTable ClosureTable::read(std::istream& in, const std::string& path) {
   return t;
 }
 
-std::vector<double> ClosureTable::at_group(const Group& g, double rpm) const {
+std::vector<double> ClosureTable::at_group(const Group& g, double rpm, double base_k) const {
   if (rpm < g.rpm.front() - 1e-9 || rpm > g.rpm.back() + 1e-9) {
     std::ostringstream m;
     m << "shaking/frequency = " << rpm << " rpm lies outside the closure table " << path_;
@@ -237,13 +240,28 @@ std::vector<double> ClosureTable::at_group(const Group& g, double rpm) const {
     m << " (allowed [" << g.rpm.front() << ", " << g.rpm.back() << "] rpm)";
     throw std::invalid_argument(m.str());
   }
-  if (g.rpm.size() == 1) return g.rows.front();
+  // A layer's K of 0 means the row's K (its own column, or the constant): as that, not as 0,
+  // it is interpolated, so that a row without a layer's K does not drag its neighbours down.
+  const auto k_column = std::find(columns_.begin(), columns_.end(), kEarthPressureColumn);
+  auto value = [&](std::size_t row, std::size_t c) {
+    const double v = g.rows[row][c];
+    const bool layer_k =
+        columns_[c] == kEarthPressureBigColumn || columns_[c] == kEarthPressureSmallColumn;
+    if (!layer_k || v != 0) return v;
+    return k_column == columns_.end()
+               ? base_k
+               : g.rows[row][static_cast<std::size_t>(k_column - columns_.begin())];
+  };
+  std::vector<double> v(columns_.size());
+  if (g.rpm.size() == 1) {
+    for (std::size_t c = 0; c < columns_.size(); ++c) v[c] = value(0, c);
+    return v;
+  }
   std::size_t k = 0;
   while (k + 2 < g.rpm.size() && rpm > g.rpm[k + 1]) ++k;
   const double w = std::clamp((rpm - g.rpm[k]) / (g.rpm[k + 1] - g.rpm[k]), 0.0, 1.0);
-  std::vector<double> v(columns_.size());
   for (std::size_t c = 0; c < columns_.size(); ++c)
-    v[c] = g.rows[k][c] + w * (g.rows[k + 1][c] - g.rows[k][c]);
+    v[c] = value(k, c) + w * (value(k + 1, c) - value(k, c));
   return v;
 }
 
@@ -264,8 +282,10 @@ ClosureValues ClosureTable::at(double rpm, double alpha_deg, ClosureValues v) co
                      0.0, 1.0);
   }
   // A group of weight 0 is not evaluated: its frequency range does not apply.
-  const std::vector<double> a = w < 1 ? at_group(groups_[k], rpm) : at_group(groups_[k + 1], rpm);
-  const std::vector<double> b = w > 0 && w < 1 ? at_group(groups_[k + 1], rpm) : a;
+  const double base_k = v.earth_pressure;
+  const std::vector<double> a =
+      w < 1 ? at_group(groups_[k], rpm, base_k) : at_group(groups_[k + 1], rpm, base_k);
+  const std::vector<double> b = w > 0 && w < 1 ? at_group(groups_[k + 1], rpm, base_k) : a;
   for (std::size_t c = 0; c < columns_.size(); ++c)
     closure_field(v, columns_[c]) = a[c] + w * (b[c] - a[c]);
   return v;

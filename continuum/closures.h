@@ -108,7 +108,9 @@ private:
     std::vector<double> rpm;               ///< strictly increasing
     std::vector<std::vector<double>> rows; ///< rows[k][c]: column c at rpm[k]
   };
-  std::vector<double> at_group(const Group& g, double rpm) const;
+  /// The group's columns at `rpm`; `base_k`: the constant K, for a layer's K of 0 where the
+  /// table has no K.
+  std::vector<double> at_group(const Group& g, double rpm, double base_k) const;
   static ClosureTable read(std::istream& in, const std::string& name);
   std::string path_;
   bool has_angles_ = false;

@@ -19,17 +19,22 @@ import re
 import sys
 
 
-def subset_rows(path, out_path, keep):
-    """Copies a CSV keeping '#' comments, the header and the rows whose first cell is kept."""
-    lines, header_seen, out = open(path).read().splitlines(True), False, []
-    for line in lines:
-        if line.startswith("#") or not header_seen:
-            header_seen = header_seen or not line.startswith("#")
+def subset_rows(path, keep):
+    """The lines of a CSV: '#' comments, the header and the rows whose first cell is kept
+    (blank lines dropped); and the header with those rows alone, for csv.DictReader."""
+    out, data = [], []
+    for line in open(path).read().splitlines(True):
+        if not line.strip():
+            continue
+        if line.startswith("#"):
             out.append(line)
+        elif not data:  # the header
+            out.append(line)
+            data.append(line)
         elif float(line.split(",")[0]) in keep:
             out.append(line)
-    write_atomically(out_path, "".join(out))
-    return out
+            data.append(line)
+    return out, data
 
 
 def write_atomically(path, text):
@@ -49,26 +54,45 @@ def main():
         sys.exit(f"frequencies {missing} are not in {source} (it has {summary['frequencies']})")
     if os.path.abspath(source) == os.path.abspath(target):
         sys.exit("the output folder must not be the source")
-    os.makedirs(target, exist_ok=True)
+    # Everything is made before anything is written: a failure leaves no half folder.
+    prm = open(os.path.join(source, "parameters.prm")).read()
+    listed = ",".join("%g" % n for n in keep)
+    setting = re.compile(r"(?m)^(\s*set frequencies\s*=[ \t]*)[^#\n]*?([ \t]*(#.*)?)$")
+    start = prm.find("subsection calibration")
+    match = setting.search(prm, start) if start >= 0 else None
+    if not match:
+        sys.exit("calibration/frequencies not found in " + source + "/parameters.prm")
+    prm = prm[: match.start()] + match.group(1) + listed + match.group(2) + prm[match.end():]
+    files = {}
     for name in ("closures.csv", "calibration.csv"):
-        subset_rows(os.path.join(source, name), os.path.join(target, name), keep)
-    runs = subset_rows(os.path.join(source, "runs.csv"), os.path.join(target, "runs.csv"), keep)
-    cost = sum(float(r["cost"]) for r in csv.DictReader(runs))
+        files[name] = "".join(subset_rows(os.path.join(source, name), keep)[0])
+    runs, runs_data = subset_rows(os.path.join(source, "runs.csv"), keep)
+    files["runs.csv"] = "".join(runs)
+    kept_runs = list(csv.DictReader(runs_data))
+    cost = sum(float(r["cost"]) for r in kept_runs)
     summary["frequencies"] = keep
     summary["per_frequency"] = [p for p in summary["per_frequency"] if p["frequency"] in keep]
     summary["converged"] = sum(1 for p in summary["per_frequency"] if p["converged"])
-    summary["runs"] = {"total": len(runs) - 1}
+    # Warnings that name a frequency ("... at 125 rpm ...") only where it is kept.
+    def kept_warning(w):
+        at = re.search(r" at ([0-9.]+) rpm", w)
+        return not at or float(at.group(1)) in keep
+    summary["warnings"] = [w for w in summary.get("warnings", []) if kept_warning(w)]
+    # Fluidised from: the first kept frequency at or above the full table's threshold.
+    for layer, n in dict(summary.get("fluidised_from_rpm", {})).items():
+        if isinstance(n, (int, float)):
+            above = [k for k in keep if k >= n]
+            summary["fluidised_from_rpm"][layer] = above[0] if above else None
+    summary["runs"] = {"total": len(kept_runs)}
     summary["wall_seconds"] = {"run_cost": cost}
     summary["files"] = ["closures.csv", "calibration.csv", "runs.csv"]
     summary["subset_of"] = {"folder": source, "command": " ".join(sys.argv)}
-    write_atomically(os.path.join(target, "summary.json"), json.dumps(summary, indent=2) + "\n")
-    prm = open(os.path.join(source, "parameters.prm")).read()
-    listed = ",".join("%g" % n for n in keep)
-    prm, count = re.subn(r"(\n  set frequencies\s*=\s*)[^#\n]*?(\s*#)", r"\g<1>" + listed + r"\2", prm, 1)
-    if count != 1:
-        sys.exit("calibration/frequencies not found in " + source + "/parameters.prm")
-    write_atomically(os.path.join(target, "parameters.prm"), prm)
-    print(f"{target}: {len(keep)} frequencies, {len(runs) - 1} runs, {cost:.0f} s of run cost")
+    files["summary.json"] = json.dumps(summary, indent=2) + "\n"
+    files["parameters.prm"] = prm
+    os.makedirs(target, exist_ok=True)
+    for name, text in files.items():
+        write_atomically(os.path.join(target, name), text)
+    print(f"{target}: {len(keep)} frequencies, {len(kept_runs)} runs, {cost:.0f} s of run cost")
 
 
 if __name__ == "__main__":

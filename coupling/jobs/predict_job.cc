@@ -124,6 +124,26 @@ std::string PredictJob::prepare(const std::string& case_dir, bool /*resuming*/) 
                          table_path_ + " and prediction/errors file is empty; allowed: 0)");
   if (fs::is_regular_file(table.parent_path() / "parameters.prm"))
     check_scene((table.parent_path() / "parameters.prm").string());
+  // The smoothed table replaces the measured one for the nominal curve (and for whatever a
+  // derived job reruns of case_), with a row at each frequency run; the resamples are drawn
+  // around it, then smoothed again (resample_smoothed). Here, so that --validate sees a
+  // smoothed closure the model cannot take.
+  centre_ = table_;
+  smoothed_.clear();
+  if (prediction_.smoothing.on()) {
+    const double density_ratio = case_.closures.values.density_ratio;
+    try {
+      centre_ = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree, density_ratio);
+      smoothed_rows_ = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree,
+                                           density_ratio, &smoothed_, frequencies_);
+      case_.closures.use_table(continuum::ClosureTable::read_text(closure_rows_csv(smoothed_rows_),
+                                                                  table_path_ + ", smoothed in N"));
+      for (double n : frequencies_) case_.model.applied_to(case_.closures.at_frequency(n));
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(std::string(e.what()) + " (prediction/smoothing = " +
+                           prediction_.smoothing.mode + "; allowed: none, polynomial)");
+    }
+  }
   char text[200];
   std::snprintf(text, sizeof text, "%zu frequencies %g-%g rpm, %d resamples, table %s",
                 frequencies_.size(), frequencies_.front(), frequencies_.back(),
@@ -158,27 +178,8 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   const double start = wall_now();
   std::printf("Ratchet %s predict: %zu frequencies, observation at %g cycles, %d resamples\n",
               kVersion, frequencies_.size(), prediction_.observation_cycles, prediction_.resamples);
-  // The smoothed table replaces the measured one for the nominal curve (and for whatever a
-  // derived job reruns of case_), with a row at each frequency run; the resamples are drawn
-  // around the smoothed table, then smoothed again (resample_smoothed).
   const bool smoothing = prediction_.smoothing.on();
-  const double density_ratio = case_.closures.values.density_ratio;
-  std::vector<SmoothedClosure> smoothed;
-  ClosureRows centre = table_; // what the resamples are drawn around
-  if (smoothing) {
-    centre = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree, density_ratio);
-    const ClosureRows rows = smooth_in_frequency(table_, errors_, prediction_.smoothing.degree,
-                                                 density_ratio, &smoothed, frequencies_);
-    const std::string csv = closure_rows_csv(rows);
-    out.write("closures_smoothed.csv", csv);
-    try {
-      case_.closures.use_table(
-          continuum::ClosureTable::read_text(csv, (out.path() / "closures_smoothed.csv").string()));
-      for (double n : frequencies_) case_.model.applied_to(case_.closures.at_frequency(n));
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("the smoothed closures: ") + e.what());
-    }
-  }
+  if (smoothing) out.write("closures_smoothed.csv", closure_rows_csv(smoothed_rows_));
   nominal_ = predict_curve(
       case_, frequencies_, prediction_.observation_cycles, [&](const PredictedPoint& p) {
         if (!opt.quiet)
@@ -199,7 +200,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
     ClosureRows rows;
     try {
       const auto seed = static_cast<unsigned long long>(prediction_.seed) * 100003ULL + k;
-      rows = smoothing ? resample_smoothed(centre, errors_, case_.closures.values, seed,
+      rows = smoothing ? resample_smoothed(centre_, errors_, case_.closures.values, seed,
                                            prediction_.smoothing.degree, frequencies_)
                        : resample(table_, errors_, case_.closures.values, seed);
     } catch (const std::invalid_argument& e) { // closures the model cannot take
@@ -260,7 +261,7 @@ Status PredictJob::run(OutputFolder& out, const JobOptions& opt) {
   j["smoothing"] = {{"mode", prediction_.smoothing.mode}, {"degree", prediction_.smoothing.degree}};
   if (smoothing) {
     io::Json list = io::Json::array();
-    for (const SmoothedClosure& s : smoothed) list.push_back(s.json());
+    for (const SmoothedClosure& s : smoothed_) list.push_back(s.json());
     j["smoothing"]["closures"] = list;
   }
   j["optimal_frequency_steady"] = estimate(nominal.best_steady, best_steady);

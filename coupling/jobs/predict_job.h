@@ -8,6 +8,7 @@
 #include "coupling/continuum_case.h"
 #include "coupling/io/json.h"
 #include "coupling/jobs/job.h"
+#include "coupling/prediction/closure_smoothing.h"
 #include "coupling/prediction/prediction.h"
 
 #include <map>
@@ -54,6 +55,11 @@ private:
   PredictionParameters prediction_;
   std::string table_path_, errors_path_;
   ClosureRows table_, errors_;
+  /// With prediction/smoothing: the smoothed table at the table's frequencies (what the
+  /// resamples are drawn around; the table itself without), at every frequency run, and how
+  /// each closure was smoothed.
+  ClosureRows centre_, smoothed_rows_;
+  std::vector<SmoothedClosure> smoothed_;
   std::vector<double> frequencies_;
 };
 

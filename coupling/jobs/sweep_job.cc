@@ -88,7 +88,9 @@ std::string SweepJob::prepare(const std::string& case_dir, bool /*resuming*/) {
       for (const CalibratedScene& s : scenes)
         for (double n : read_closure_rows(s.table_path).rpm) all.insert(n);
     } catch (const std::invalid_argument& e) {
-      throw ParameterError(e.what());
+      throw ParameterError(std::string(e.what()) +
+                           " ('ratchet sweep' reads the per-angle tables of 'ratchet "
+                           "calibrate', not a merged one)");
     }
     frequencies_.assign(all.begin(), all.end());
   }

@@ -598,7 +598,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     const double dn = std::abs(dem_best - nominal_.best_observed);
     std::ostringstream md;
     md << "# Calibrated model against full DEM\n\n"
-       << "Closure table `" << table_path() << "`; full DEM of its calibrated scene"
+       << "Closure table `" << table_path() << "`"
+       << (prediction().smoothing.on() ? " smoothed in N (`closures_smoothed.csv`)" : "")
+       << "; full DEM of its calibrated scene"
        << (referenced
                ? " (read back from the verification in `" + verification_.dem_reference + "`)"
                : std::string())

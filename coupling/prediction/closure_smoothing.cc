@@ -2,6 +2,7 @@
 #include "coupling/prediction/closure_smoothing.h"
 
 #include "coupling/base/least_squares.h"
+#include "coupling/base/parameter_error.h"
 #include "coupling/prediction/prediction.h"
 
 #include <algorithm>
@@ -17,8 +18,9 @@ void SmoothingParameters::declare(ParameterRegistry& r, const std::string& secti
                "errors (weighted least squares, chi2/dof <= 1 + 2 sqrt(2/dof)), or kept as "
                "measured where none does; pools the independent short runs' noise (the "
                "verification's rms and max |z| fall on every shipped scene, docs/coupling.md). "
-               "Needs calibration.csv beside each table. none: each closure as measured at each "
-               "N, linear between.");
+               "Needs the closures' errors: calibration.csv beside each table (predict: or "
+               "prediction/errors file). none: each closure as measured at each N, linear "
+               "between.");
   r.add("smoothing degree", degree, "-", 0, 3,
         "Highest polynomial degree of " + section + "/smoothing = polynomial.");
 }
@@ -38,8 +40,15 @@ ClosureRows smooth_in_frequency(const ClosureRows& table, const ClosureRows& err
                                 " (allowed: 0-3)");
   if (errors.rpm != table.rpm || errors.values.size() != table.values.size())
     throw std::invalid_argument("closure smoothing: the errors are not the table's frequencies");
-  if (!std::is_sorted(table.rpm.begin(), table.rpm.end()))
-    throw std::invalid_argument("closure smoothing: the table's frequencies do not increase");
+  const auto repeat = std::adjacent_find(table.rpm.begin(), table.rpm.end(),
+                                         [](double a, double b) { return !(a < b); });
+  if (repeat != table.rpm.end())
+    throw std::invalid_argument("closure smoothing: the table's frequencies do not increase (" +
+                                format_number(*repeat) + " rpm, then " +
+                                format_number(*(repeat + 1)) + ")");
+  if (errors.columns.size() < table.columns.size() ||
+      !std::equal(table.columns.begin(), table.columns.end(), errors.columns.begin()))
+    throw std::invalid_argument("closure smoothing: the errors are not the table's closures");
   if (report) report->clear();
   const std::size_t n = table.rpm.size();
   if (n == 0) return table;

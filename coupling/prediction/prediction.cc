@@ -21,12 +21,14 @@ void PredictionParameters::declare(ParameterRegistry& r) {
         "Shaking cycles after the start at which sigma_s is also reported (the DEM and the "
         "paper report a finite time; the steady state may be far later).");
   r.add("resamples", resamples, "-", 0, 10000,
-        "Closure tables drawn within their standard errors for the uncertainty of sigma_s(N) "
-        "and N_opt; 0 gives the nominal prediction only.");
+        "Closure tables drawn within their standard errors (around the smoothed table with "
+        "prediction/smoothing = polynomial) for the uncertainty of sigma_s(N) and N_opt; 0 "
+        "gives the nominal prediction only. Needs the errors file.");
   r.add("seed", seed, "-", 0, 2147483647, "Seed of the resampling.");
   r.add_text("errors file", errors_file,
              "calibration.csv of 'ratchet calibrate' with the closures' standard errors; empty: "
-             "calibration.csv beside closures/table file (none there: no resampling).");
+             "calibration.csv beside closures/table file. Without errors, resamples must be "
+             "0 and smoothing none.");
   smoothing.declare(r, "prediction");
 }
 

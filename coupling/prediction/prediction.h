@@ -4,7 +4,8 @@
 // psi), P'(N) and kappa(N) at steady state and at an observation time in cycles, N_opt, and
 // their uncertainty from the closure errors, propagated by resampling the table: each
 // resample draws every tabulated closure at every frequency from a normal distribution with
-// its standard error (independently) and reruns the sweep.
+// its standard error (independently) around the table (or, smoothed, around the smoothed
+// table: closure_smoothing.h) and reruns the sweep.
 
 #include "coupling/base/parameter_registry.h"
 #include "coupling/continuum_case.h"

@@ -238,9 +238,16 @@ std::vector<CalibrationFamily> calibration_families(const std::vector<Calibrated
           errors.rpm.push_back(rows[r].rpm), errors.values.push_back(rows[r].errors);
         }
         family.smoothing.push_back({rows[begin].angle, {}});
-        values =
-            smooth_in_frequency(values, errors, smoothing.degree, family.scene.grains.density_ratio,
-                                &family.smoothing.back().closures, frequencies);
+        try {
+          values = smooth_in_frequency(values, errors, smoothing.degree,
+                                       family.scene.grains.density_ratio,
+                                       &family.smoothing.back().closures, frequencies);
+        } catch (const std::invalid_argument& e) { // angles equal within 1e-9, unsorted N
+          throw ParameterError("the tables of " + family.tables.front() +
+                               "'s scene at taper angle " + format_number(rows[begin].angle) +
+                               " degrees: " + e.what() +
+                               " (design sweep/smoothing = " + smoothing.mode + ")");
+        }
         for (std::size_t r = 0; r < values.rpm.size(); ++r)
           smoothed_rows.push_back({rows[begin].angle, values.rpm[r], values.values[r], {}, 0});
         begin = end;

@@ -66,6 +66,24 @@ TEST(ClosureTable, InterpolatesLinearlyAndKeepsUntabulatedConstants) {
             std::string::npos);
 }
 
+// A layer's K of 0 means K (closures/earth pressure big, small): interpolated as K, not as 0.
+TEST(ClosureTable, ALayersKOfZeroIsTheRowsKBeforeInterpolation) {
+  ClosureParameters p =
+      table_parameters("closures_layer_k.csv", "frequency, earth_pressure, earth_pressure_small\n"
+                                               "80, 1.5, 0\n"
+                                               "100, 1.5, 2.5\n");
+  p.load();
+  // Half-way between K = 1.5 (the 0) and 2.5: 2.0, where 0 taken as a number gave 1.25.
+  EXPECT_NEAR(p.at_frequency(90).earth_pressure_small, 2.0, 1e-15);
+  EXPECT_NEAR(p.at_frequency(80).earth_pressure_small, 1.5, 1e-15);
+  // Without a K column the constant K stands in.
+  ClosureParameters q = table_parameters("closures_layer_k_constant.csv",
+                                         "frequency, earth_pressure_big\n80, 0\n100, 1.2\n");
+  q.values.earth_pressure = 1.0;
+  q.load();
+  EXPECT_NEAR(q.at_frequency(90).earth_pressure_big, 1.1, 1e-15);
+}
+
 TEST(ClosureTable, BadTablesAreRejectedNamingFileAndLine) {
   EXPECT_NE(load_error("rpm, mobility_big\n80, 1\n").find("line 1"), std::string::npos);
   EXPECT_NE(load_error("frequency, mobilty_big\n80, 1\n").find("unknown column 'mobilty_big'"),

@@ -250,6 +250,22 @@ TEST(CalibrationCoverage, EachAngleIsSmoothedInNOverItsTablesAsPredictSmoothsOne
     for (std::size_t c = 0; c < rows.columns.size(); ++c)
       EXPECT_EQ(merged[r][c + 1], predicts.values[r][c]) << rows.columns[c] << " " << rows.rpm[r];
   }
+  // At a frequency between the table's (102.5 rpm, as a sweep/frequencies entry) the family
+  // holds predict's polynomial there too, and no row at 140 (beyond the table).
+  {
+    const auto between = calibration_families(scenes, smooth, {102.5, 140});
+    const ClosureRows at = smooth_in_frequency(
+        rows, read_closure_errors((dir / "a60" / "calibration.csv").string(), rows), smooth.degree,
+        scenes[0].experiment.grains.density_ratio, nullptr, {102.5, 140});
+    const auto with = merged_rows(between[0], 60);
+    ASSERT_EQ(with.size(), rows.rpm.size() + 1);
+    ASSERT_EQ(at.rpm.size(), with.size());
+    for (std::size_t r = 0; r < with.size(); ++r) {
+      EXPECT_EQ(with[r][0], at.rpm[r]);
+      for (std::size_t c = 0; c < rows.columns.size(); ++c)
+        EXPECT_EQ(with[r][c + 1], at.values[r][c]) << rows.columns[c] << " " << at.rpm[r];
+    }
+  }
   // The outlier is pulled to the line through the other six: a linear fit moves it by its
   // leverage (about 1/7 + 0.02 at the middle of seven points) times 3 errors, so it ends
   // within one error of the truth; as measured it stays 3 off.
