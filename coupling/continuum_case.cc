@@ -48,11 +48,16 @@ continuum::ClosureValues ContinuumModelParameters::applied_to(continuum::Closure
     c.earth_pressure_big = c.earth_pressure_small = 0;
     return c;
   }
+  // Each layer's K as given, and what it stands for where 0 means K.
+  auto layer_k = [&](const char* name, double given, double used) {
+    return std::string("closures/") + name + " = " + format_number(given) +
+           (given == 0 ? " (that is, K = " + format_number(used) + ")" : std::string());
+  };
   if (c.small_earth_pressure() < c.big_earth_pressure())
     throw std::invalid_argument(
-        "model/earth pressure = per layer: closures/earth pressure big = " +
-        format_number(c.big_earth_pressure()) +
-        " and earth pressure small = " + format_number(c.small_earth_pressure()) +
+        "model/earth pressure = per layer: " +
+        layer_k("earth pressure big", c.earth_pressure_big, c.big_earth_pressure()) + " and " +
+        layer_k("earth pressure small", c.earth_pressure_small, c.small_earth_pressure()) +
         " (allowed: K_s >= K_b; below, the interface traction makes the bottom layer "
         "anti-diffusive, an ill-posed model; model/earth pressure = common uses one K)");
   return c;

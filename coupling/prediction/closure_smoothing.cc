@@ -16,8 +16,9 @@ void SmoothingParameters::declare(ParameterRegistry& r, const std::string& secti
                "polynomial: each closure replaced by the lowest-degree polynomial in N (up to "
                "smoothing degree, with 2 degrees of freedom left) that describes it within its "
                "errors (weighted least squares, chi2/dof <= 1 + 2 sqrt(2/dof)), or kept as "
-               "measured where none does; pools the independent short runs' noise (the "
-               "verification's rms and max |z| fall on every shipped scene, docs/coupling.md). "
+               "measured where none does; pools the independent short runs' noise (on the shipped "
+               "scenes the verification's max |z| falls and its rms falls or stays: "
+               "docs/coupling.md). "
                "Needs the closures' errors: calibration.csv beside each table (predict: or "
                "prediction/errors file). none: each closure as measured at each N, linear "
                "between.");

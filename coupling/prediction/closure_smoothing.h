@@ -58,9 +58,9 @@ ClosureRows smooth_in_frequency(const ClosureRows& table, const ClosureRows& err
 /// One resampled table of the smoothed model, a parametric bootstrap: drawn by `resample`
 /// around `centre`, the smoothed table at the measured frequencies (smooth_in_frequency of the
 /// measurements without `at`), then smoothed as the measurements were, with rows at `at`.
-/// Drawing around the measurements instead would give each draw twice their scatter, so that
-/// the chi2 test would turn down the polynomial that describes the measurements in about half
-/// the draws and the band would be that of the table as measured. A closure kept as measured
+/// Drawing around the measurements instead would add each draw's scatter to theirs, so that
+/// the chi2 test would turn down the polynomial that describes the measurements more often
+/// and the band would lean to that of the table as measured. A closure kept as measured
 /// is drawn around its measurements, as without smoothing.
 ClosureRows resample_smoothed(const ClosureRows& centre, const ClosureRows& errors,
                               const continuum::ClosureValues& constants, unsigned long long seed,

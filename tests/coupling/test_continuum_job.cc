@@ -65,9 +65,10 @@ TEST(ContinuumJob, BadInputIsRejectedClearly) {
   expect_clear_error(run({"sweep/frequencies=100, 90"}, "unsorted"),
                      {"sweep/frequencies", "100, 90", "increase strictly"});
   expect_clear_error(run({"model/refinements=13"}, "refine"), {"model/refinements", "13"});
-  // K_s not given is K = 1, below the given K_b.
-  expect_clear_error(run({"closures/earth pressure big=1.2"}, "per_layer"),
-                     {"model/earth pressure", "earth pressure small = 1 ", "big = 1.2 "});
+  // K_s not given (0) is K = 1, below the given K_b: the message gives both.
+  expect_clear_error(
+      run({"closures/earth pressure big=1.2"}, "per_layer"),
+      {"model/earth pressure", "earth pressure small = 0 (that is, K = 1)", "big = 1.2 "});
   expect_clear_error(
       run({"model/earth pressure=per layer", "closures/earth pressure big=2",
            "closures/earth pressure small=1"},
