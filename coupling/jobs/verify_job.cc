@@ -586,9 +586,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"ranks", ranks::size()}};
   j["files"] = {"prediction.csv", "resamples/",   "verification.csv", "verification_runs.csv",
                 "history.csv",    "profiles.csv", "report.md"};
-  if (summary_.contains("files") && std::find(summary_["files"].begin(), summary_["files"].end(),
-                                              "closures_smoothed.csv") != summary_["files"].end())
-    j["files"].push_back("closures_smoothed.csv");
+  if (prediction().smoothing.on()) j["files"].push_back("closures_smoothed.csv");
   j["wall_seconds"]["total"] = wall_now() - start;
   j["wall_seconds"]["prediction"] = model_seconds;
   out.write("summary.json", j.dump(2) + "\n");
