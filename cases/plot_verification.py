@@ -39,7 +39,7 @@ def main():
     n = col["frequency"]
 
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    if runs:
+    if any(math.isfinite(number(r["sigma_s"])) for r in runs):
         ax.plot([number(r["frequency"]) for r in runs], [number(r["sigma_s"]) for r in runs],
                 ".", color="0.6", label="DEM, each seed")
     ax.errorbar(n, col["dem_sigma_mean"],
@@ -65,17 +65,21 @@ def main():
 
     if "dem_between_sections" in col:
         fig, ax = plt.subplots(figsize=(6, 4.5))
+        # A DEM side read at an earlier cycle of a longer reference has no split: model only.
+        dem_known = any(math.isfinite(x) for x in col["dem_between_sections"])
         for part, colour in (("between", "C0"), ("within", "C2")):
             dem = col[f"dem_{part}_sections"]
             err = [e if math.isfinite(e) else 0 for e in col[f"dem_{part}_sections_error"]]
-            ax.errorbar(n, dem, yerr=err, fmt="s-", color=colour, capsize=3,
-                        label=f"{part} sections, DEM")
+            if dem_known:
+                ax.errorbar(n, dem, yerr=err, fmt="s-", color=colour, capsize=3,
+                            label=f"{part} sections, DEM")
             ax.plot(n, col[f"model_{part}_sections"], "o--", color=colour,
                     label=f"{part} sections, model")
         ax.axhline(0, color="0.7", linewidth=0.8)
         ax.set_xlabel("shaking frequency N [rpm]")
         ax.set_ylabel("y_b^c - y_s^c [d_s]")
-        ax.set_title("separation between and within sections", fontsize=9)
+        ax.set_title("separation between and within sections"
+                     + ("" if dem_known else " (DEM's not known at this cycle)"), fontsize=9)
         ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
         save(fig, os.path.join(args.output_dir, "separation.png"))
@@ -105,8 +109,9 @@ def main():
                         label=f"{name} model")
                 dem = [number(r[f"dem_h_{layer}"]) for r in mine]
                 err = [number(r[f"dem_h_{layer}_error"]) for r in mine]
-                ax.plot(y, dem, "--", color=colour, label=f"{name} DEM")
-                error_band(ax, y, dem, err, colour, 0.2)
+                if any(math.isfinite(x) for x in dem):
+                    ax.plot(y, dem, "--", color=colour, label=f"{name} DEM")
+                    error_band(ax, y, dem, err, colour, 0.2)
             ax.set_title(f"N = {f:g} rpm", fontsize=8)
         finish_grid(fig, axes, len(profiles), "y [d_s]", "h [d_s]", 6,
                     os.path.join(args.output_dir, "profiles.png"))

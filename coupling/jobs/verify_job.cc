@@ -125,10 +125,22 @@ DemSide VerifyJob::read_reference() {
   } catch (const std::exception& e) {
     throw ParameterError(what + ": its summary.json or parameters.prm cannot be read: " + e.what());
   }
-  if (cycles != prediction().observation_cycles)
-    throw ParameterError(
-        "prediction/observation cycles = " + format_number(prediction().observation_cycles) + ": " +
-        what + " compares at " + format_number(cycles) + " cycles (allowed: that)");
+  // An earlier whole cycle is read from its sigma_s(t): one-cycle means, as its history holds.
+  const double observed = prediction().observation_cycles;
+  const bool earlier = observed < cycles;
+  if (observed > cycles ||
+      (earlier && (observed < 1 || std::abs(observed - std::round(observed)) > 1e-9)))
+    throw ParameterError("prediction/observation cycles = " + format_number(observed) + ": " +
+                         what + " compares at " + format_number(cycles) +
+                         " cycles (allowed: that, or a whole number of cycles from 1 up to it, "
+                         "compared by sigma_s alone)");
+  if (earlier && settings.averaging_cycles != 1)
+    throw ParameterError("prediction/observation cycles = " + format_number(observed) + ": " +
+                         what + " averages sigma_s over " +
+                         format_number(settings.averaging_cycles) +
+                         " cycles, its history cycle by cycle, so its sigma_s at an earlier time "
+                         "is not known (allowed: its own " +
+                         format_number(cycles) + " cycles)");
   settings.dem_reference = dir;
   verification_ = settings;
   DemSide all;
@@ -154,11 +166,11 @@ DemSide VerifyJob::read_reference() {
     if (f->history_mean.size() != static_cast<std::size_t>(whole))
       throw ParameterError(at + "history.csv has " + std::to_string(f->history_mean.size()) +
                            " cycles of sigma_s(t), not " + std::to_string(whole));
-    if (f->y.size() != cells + 1)
+    if (!earlier && f->y.size() != cells + 1)
       throw ParameterError(at + "its profiles are at " + std::to_string(f->y.size()) +
                            " nodes, the model's at " + std::to_string(cells + 1) +
                            " (model/cells per section, model/refinements)");
-    for (std::size_t k = 0; k <= cells; ++k) {
+    for (std::size_t k = 0; k <= cells && !earlier; ++k) {
       const double y = length * static_cast<double>(k) / static_cast<double>(cells);
       if (std::abs(f->y[k] - y) > 1e-7 * (1 + std::abs(y)))
         throw ParameterError(at + "its profile node " + std::to_string(k) + " is at y = " +
@@ -184,7 +196,9 @@ DemSide VerifyJob::read_reference() {
       throw ParameterError(at + "verification_runs.csv has " + std::to_string(runs) +
                            " runs, verification.csv " + std::to_string(f->sigma.seeds) + " seeds");
   }
-  return side;
+  if (!earlier) return side;
+  reference_cycles_ = cycles;
+  return shortened(side, cycles, static_cast<int>(std::lround(observed)));
 }
 
 void VerifyJob::check_output_directory(const fs::path& dir) const {
@@ -584,6 +598,8 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
                        {"model_cost_fraction", model_cost_fraction},
                        {"runs", {{"total", dem.runs.size()}, {"ran", ran}}},
                        {"ranks", ranks::size()}};
+  if (referenced)
+    j["verification"]["dem_reference_cycles"] = reference_cycles_ > 0 ? reference_cycles_ : cycles;
   j["files"] = {"prediction.csv", "resamples/",   "verification.csv", "verification_runs.csv",
                 "history.csv",    "profiles.csv", "report.md"};
   if (prediction().smoothing.on()) j["files"].push_back("closures_smoothed.csv");
@@ -605,7 +621,11 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
        << ", " << seeds << " seed(s) per frequency, k_n = " << number(normal_stiffness_)
        << ", dt = t_c/" << steps_per_collision_ << ", compared at " << number(cycles)
        << " cycles (sigma_s averaged over the last " << number(verification_.averaging_cycles)
-       << " cycle(s)). Figures: `cases/plot_verification.py` draws verification.png and "
+       << " cycle(s)"
+       << (reference_cycles_ > 0 ? "; the DEM's sigma_s at this cycle of its " +
+                                       number(reference_cycles_) + "-cycle runs, from their history"
+                                 : std::string())
+       << "). Figures: `cases/plot_verification.py` draws verification.png and "
           "history.png here.\n\n"
        << "| goal | measured | |\n|---|---|---|\n"
        << "| N_opt within 5 rpm | DEM " << number(dem_best) << ", model "
@@ -635,39 +655,48 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     for (const auto& c : table)
       md << "| " << c[0] << " | " << c[1] << " +- " << c[2] << " | " << c[4] << " | " << c[5]
          << " | " << c[6] << " - " << c[7] << " | " << c[9] << " |\n";
-    md << "\nCentroids [d_s] (DEM: the seeds' mean over the last averaging window; model: of "
-          "its h profiles) and the rms difference of the layer profiles h_l(y) [d_s] (DEM: the "
-          "final checkpoints coarse-grained with a Gaussian of "
-       << number(verification_.profile_kernel_width)
-       << " d_s; profiles.csv):\n\n"
-          "| N [rpm] | y_s^c DEM | y_s^c model | y_b^c DEM | y_b^c model | rms h_s | rms h_b |\n"
-          "|---|---|---|---|---|---|---|\n";
-    for (const auto& c : table)
-      md << "| " << c[0] << " | " << c[10] << " +- " << c[11] << " | " << c[12] << " | " << c[13]
-         << " +- " << c[14] << " | " << c[15] << " | " << c[17] << " | " << c[16] << " |\n";
-    md << "\nThe separation y_b^c - y_s^c [d_s] between the sections (each section's volume of "
-          "a species at its centre) and within them (the offsets from the centres; sections of "
-          "L_s = "
-       << number(section_length)
-       << " d_s from y = 0; DEM: the final checkpoints, the seeds' mean; model: its profile). A "
-          "homogenised model's within part comes from its smooth profile alone (its slope across "
-          "each section); the DEM's also from the structure a section holds (grains heaped at "
-          "its steps). The DEM's split is of the final snapshot, its centroids above are window "
-          "means:\n\n"
-          "| N [rpm] | between, DEM | between, model | within, DEM | within, model |\n"
-          "|---|---|---|---|---|\n";
-    for (const auto& c : table)
-      md << "| " << c[0] << " | " << c[24] << " +- " << c[25] << " | " << c[28] << " | " << c[26]
-         << " +- " << c[27] << " | " << c[29] << " |\n";
-    if (verification_.pressure) {
-      md << "\nInterfacial pressure gradient P' [rho_s g] and kappa = rho_s A omega^2 / P' (DEM: "
-            "the seeds' mean of each run's over the last "
-         << number(verification_.pressure_averaging_cycles)
-         << " cycle(s); model: at the observation time):\n\n"
-            "| N [rpm] | P' DEM | P' model | kappa DEM | kappa model |\n|---|---|---|---|---|\n";
+    if (reference_cycles_ > 0)
+      md << "\nThe reference's runs were observed for " << number(reference_cycles_)
+         << " cycles: the centroids, layer profiles, separation split and P' are known at their "
+            "final checkpoints alone, so they are not compared at "
+         << number(cycles)
+         << " cycles (nan in verification.csv and profiles.csv), and the DEM's cost is its runs' "
+            "scaled to the cycles compared.\n";
+    else {
+      md << "\nCentroids [d_s] (DEM: the seeds' mean over the last averaging window; model: of "
+            "its h profiles) and the rms difference of the layer profiles h_l(y) [d_s] (DEM: the "
+            "final checkpoints coarse-grained with a Gaussian of "
+         << number(verification_.profile_kernel_width)
+         << " d_s; profiles.csv):\n\n"
+            "| N [rpm] | y_s^c DEM | y_s^c model | y_b^c DEM | y_b^c model | rms h_s | rms h_b |\n"
+            "|---|---|---|---|---|---|---|\n";
       for (const auto& c : table)
-        md << "| " << c[0] << " | " << c[18] << " +- " << c[19] << " | " << c[20] << " | " << c[21]
-           << " +- " << c[22] << " | " << c[23] << " |\n";
+        md << "| " << c[0] << " | " << c[10] << " +- " << c[11] << " | " << c[12] << " | " << c[13]
+           << " +- " << c[14] << " | " << c[15] << " | " << c[17] << " | " << c[16] << " |\n";
+      md << "\nThe separation y_b^c - y_s^c [d_s] between the sections (each section's volume of "
+            "a species at its centre) and within them (the offsets from the centres; sections of "
+            "L_s = "
+         << number(section_length)
+         << " d_s from y = 0; DEM: the final checkpoints, the seeds' mean; model: its profile). A "
+            "homogenised model's within part comes from its smooth profile alone (its slope across "
+            "each section); the DEM's also from the structure a section holds (grains heaped at "
+            "its steps). The DEM's split is of the final snapshot, its centroids above are window "
+            "means:\n\n"
+            "| N [rpm] | between, DEM | between, model | within, DEM | within, model |\n"
+            "|---|---|---|---|---|\n";
+      for (const auto& c : table)
+        md << "| " << c[0] << " | " << c[24] << " +- " << c[25] << " | " << c[28] << " | " << c[26]
+           << " +- " << c[27] << " | " << c[29] << " |\n";
+      if (verification_.pressure) {
+        md << "\nInterfacial pressure gradient P' [rho_s g] and kappa = rho_s A omega^2 / P' (DEM: "
+              "the seeds' mean of each run's over the last "
+           << number(verification_.pressure_averaging_cycles)
+           << " cycle(s); model: at the observation time):\n\n"
+              "| N [rpm] | P' DEM | P' model | kappa DEM | kappa model |\n|---|---|---|---|---|\n";
+        for (const auto& c : table)
+          md << "| " << c[0] << " | " << c[18] << " +- " << c[19] << " | " << c[20] << " | "
+             << c[21] << " +- " << c[22] << " | " << c[23] << " |\n";
+      }
     }
     md << "\nCosts: full DEM " << number(dem_seconds)
        << " s (all runs, wall time on their threads), model " << number(nominal_seconds_)

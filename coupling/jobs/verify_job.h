@@ -55,7 +55,8 @@ private:
   /// The reference's DEM side (verification/dem reference) at this verification's
   /// frequencies, checked against it: the observation time, each run's cache key (its DEM
   /// inputs), every cycle and profile node present; its settings become verification_.
-  /// Throws ParameterError naming the parameter and what differs.
+  /// A reference observed longer gives sigma_s at this observation time from its history
+  /// alone (shortened_reference). Throws ParameterError naming the parameter and what differs.
   DemSide read_reference();
   void check_output_directory(const std::filesystem::path& dir) const override;
 
@@ -63,8 +64,9 @@ private:
   ParameterValues scene_; ///< the calibration's parameters.prm
   double normal_stiffness_ = 0;
   int steps_per_collision_ = 0;
-  DemSide reference_;           ///< read in prepare() when there is a reference
-  io::Json reference_settings_; ///< the reference's summary.json "verification"
+  DemSide reference_; ///< read in prepare() when there is a reference
+  /// The reference's observation time [cycles] where it is longer than this one's; else 0.
+  double reference_cycles_ = 0;
 };
 
 } // namespace ratchet

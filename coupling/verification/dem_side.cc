@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -160,6 +161,35 @@ DemSide read_dem_side(const std::string& folder) {
     side.runs.push_back(run);
   }
   return side;
+}
+
+DemSide shortened(const DemSide& side, double reference_cycles, int cycles) {
+  if (cycles < 1 || cycles > reference_cycles)
+    throw std::invalid_argument("shortened: cycles outside [1, the reference's]");
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  const SeedStatistics none{unknown, unknown, unknown, 0};
+  DemSide out;
+  for (DemFrequency f : side.frequencies) {
+    if (f.history_mean.size() < static_cast<std::size_t>(cycles))
+      throw std::invalid_argument("shortened: a history shorter than the cycles kept");
+    const int seeds = f.sigma.seeds;
+    const double error = f.history_error[cycles - 1];
+    f.sigma = {f.history_mean[cycles - 1], error * std::sqrt(static_cast<double>(seeds)), error,
+               seeds};
+    f.small_centroid = f.big_centroid = f.pressure_gradient = f.kappa = none;
+    f.between = f.within = none;
+    f.history_mean.resize(cycles);
+    f.history_error.resize(cycles);
+    f.y.clear(), f.h_big.clear(), f.h_big_error.clear(), f.h_small.clear();
+    f.h_small_error.clear(), f.local_h_big.clear(), f.local_h_small.clear(), f.width.clear();
+    out.frequencies.push_back(std::move(f));
+  }
+  for (DemRunRecord r : side.runs) {
+    r.sigma = r.pressure_gradient = r.kappa = unknown;
+    r.seconds *= cycles / reference_cycles;
+    out.runs.push_back(std::move(r));
+  }
+  return out;
 }
 
 } // namespace ratchet

@@ -47,7 +47,9 @@ void VerificationParameters::declare(ParameterRegistry& r) {
              "runs, so that a changed model (closures, model/ options) is checked against the "
              "same DEM in seconds. It must hold every frequency compared, at the same "
              "prediction/observation cycles and model nodes; the other settings of this section "
-             "are then the reference's. Empty: the full runs.");
+             "are then the reference's. A reference observed longer also serves an earlier whole "
+             "cycle (its averaging cycles 1), compared by sigma_s alone, from its history; the "
+             "centroids, profiles and P' are then not compared. Empty: the full runs.");
 }
 
 namespace {

@@ -2,9 +2,11 @@
 // `ratchet verify`: the seeds' statistics and the final sigma_s of a run, and the job on a
 // small scene: the DEM mean is that of its runs, a rerun finds every run in the cache and
 // gives the same table, the DEM side read back from a verification gives its comparison
-// again, and a table without its calibration's scene is a parameter error.
+// again (also at an earlier cycle of a longer one, by sigma_s alone), and a table without its
+// calibration's scene is a parameter error.
 #include "coupling/io/json.h"
 #include "coupling/jobs/verify_job.h"
+#include "coupling/verification/dem_side.h"
 #include "coupling/verification/verification.h"
 #include "tests/coupling/calibration_folder.h"
 #include "tests/coupling/quiet_job.h"
@@ -96,6 +98,40 @@ TEST(Verification, AProfilesSeparationSplitsByTheTrapezoidRule) {
   EXPECT_NEAR(s.between + s.within,
               profile_centroid(p.y, p.h_big, p.width) - profile_centroid(p.y, p.h_small, p.width),
               1e-8);
+}
+
+// Two seeds observed for 3 cycles, read at cycle 2: sigma_s is the history's cycle 2 (its
+// sd the error times sqrt(2), the seeds' definition), the history ends there, what only the
+// final checkpoints give is unknown, and each run costs 2/3 of its recorded seconds.
+TEST(Verification, AnEarlierCycleOfALongerDemSideIsItsHistorysSigmaAlone) {
+  DemSide side;
+  DemFrequency f;
+  f.rpm = 110;
+  f.sigma = {0.4, 0.1, 0.07, 2};
+  f.small_centroid = f.big_centroid = f.between = f.within = f.kappa = {1, 1, 1, 2};
+  f.history_mean = {0.1, 0.25, 0.4};
+  f.history_error = {0.01, 0.03, 0.07};
+  f.y = {0, 1}, f.h_big = f.h_small = f.width = {1, 1};
+  side.frequencies.push_back(f);
+  side.runs.push_back({110, 1, 0.33, "reference", 30, 3, "k1", 0.2, 5});
+  const DemSide at2 = shortened(side, 3, 2);
+  ASSERT_EQ(at2.frequencies.size(), 1u);
+  const DemFrequency& g = at2.frequencies[0];
+  EXPECT_EQ(g.sigma.mean, 0.25);
+  EXPECT_EQ(g.sigma.error, 0.03);
+  EXPECT_DOUBLE_EQ(g.sigma.sd, 0.03 * std::sqrt(2.0));
+  EXPECT_EQ(g.sigma.seeds, 2);
+  EXPECT_EQ(g.history_mean, (std::vector<double>{0.1, 0.25}));
+  EXPECT_EQ(g.history_error, (std::vector<double>{0.01, 0.03}));
+  EXPECT_TRUE(std::isnan(g.small_centroid.mean) && std::isnan(g.between.mean) &&
+              std::isnan(g.kappa.mean));
+  EXPECT_TRUE(g.y.empty() && g.h_big.empty() && g.width.empty());
+  ASSERT_EQ(at2.runs.size(), 1u);
+  EXPECT_DOUBLE_EQ(at2.runs[0].seconds, 20);
+  EXPECT_TRUE(std::isnan(at2.runs[0].sigma) && std::isnan(at2.runs[0].pressure_gradient));
+  EXPECT_EQ(at2.runs[0].key, "k1");
+  EXPECT_THROW(shortened(side, 3, 4), std::invalid_argument);
+  EXPECT_THROW(shortened(side, 3, 0), std::invalid_argument);
 }
 
 int verify(const std::vector<std::string>& overrides, const fs::path& out) {
@@ -297,6 +333,66 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
     ASSERT_EQ(verify(one, dir / "one"), 0);
     const io::Json r = io::read_json((dir / "one" / "summary.json").string());
     EXPECT_EQ(r["verification"]["runs"]["total"].get<int>(), 2);
+  }
+  // A reference observed longer (its summary says 2 cycles averaged over 1, its history has a
+  // second cycle, its first cycle's mean and error made distinct): read at cycle 1, the DEM's
+  // sigma_s is that history line and nothing else of the DEM is compared; the model's side is
+  // unchanged.
+  {
+    const fs::path longer = dir / "longer";
+    fs::copy(dir / "out", longer, fs::copy_options::recursive);
+    io::Json j = io::read_json((longer / "summary.json").string());
+    j["verification"]["cycles"] = 2.0;
+    j["verification"]["averaging_cycles"] = 1.0; // its history's window (this scene's is 0.25)
+    std::ofstream(longer / "summary.json") << j.dump(2) << "\n";
+    std::istringstream in(testing::read_text(dir / "out" / "history.csv"));
+    std::ostringstream history;
+    std::getline(in, line);
+    history << line << "\n";
+    while (std::getline(in, line)) {
+      const auto v = cells(line); // frequency, cycle 1, model, DEM mean, DEM error
+      history << v[0] << ",1," << v[2] << ",0.123,0.0456\n"
+              << v[0] << ",2," << v[2] << ",0.5,0.01\n";
+    }
+    std::ofstream(longer / "history.csv") << history.str();
+    std::vector<std::string> early = o;
+    early.push_back("verification/dem reference=" + longer.string());
+    ASSERT_EQ(verify(early, dir / "early"), 0);
+    std::istringstream a(testing::read_text(dir / "out" / "verification.csv")),
+        b(testing::read_text(dir / "early" / "verification.csv"));
+    std::string line_a, line_b;
+    std::getline(a, line_a), std::getline(b, line_b);
+    int compared = 0;
+    while (std::getline(a, line_a) && std::getline(b, line_b)) {
+      const auto x = cells(line_a), y = cells(line_b);
+      EXPECT_EQ(y[1], "0.123") << line_b;
+      EXPECT_EQ(y[2], "0.0456") << line_b;
+      EXPECT_EQ(y[5], x[5]) << "the model's sigma_s at 1 cycle";
+      EXPECT_NEAR(std::stod(y[8]), std::stod(x[5]) - 0.123, 1e-7);
+      for (int k : {10, 13, 16, 17, 18, 24, 26}) EXPECT_EQ(y[k], "nan") << k << ": " << line_b;
+      ++compared;
+    }
+    EXPECT_EQ(compared, 2);
+    const io::Json r = io::read_json((dir / "early" / "summary.json").string());
+    EXPECT_EQ(r["verification"]["dem_reference_cycles"].get<double>(), 2.0);
+    EXPECT_EQ(r["verification"]["cycles"].get<double>(), 1.0);
+    EXPECT_NEAR(r["verification"]["dem_seconds"].get<double>(),
+                0.5 * s["verification"]["dem_seconds"].get<double>(),
+                1e-6 * s["verification"]["dem_seconds"].get<double>());
+    // Its history ends at the cycle compared; not a whole cycle, or a reference averaged over
+    // another window than one cycle, is a parameter error.
+    std::istringstream h(testing::read_text(dir / "early" / "history.csv"));
+    int lines = 0;
+    while (std::getline(h, line)) ++lines;
+    EXPECT_EQ(lines, 1 + 2);
+    std::vector<std::string> half = early;
+    half.push_back("prediction/observation cycles=1.5");
+    EXPECT_EQ(verify(half, dir / "bad"), 2);
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+    j["verification"]["averaging_cycles"] = 0.5;
+    std::ofstream(longer / "summary.json") << j.dump(2) << "\n";
+    EXPECT_EQ(verify(early, dir / "bad"), 2);
+    EXPECT_FALSE(fs::exists(dir / "bad"));
   }
   // A calibration of another contact law: its runs' cache keys are not the reference's.
   {
