@@ -13,9 +13,10 @@ namespace ratchet {
 
 void ContinuumModelParameters::declare(ParameterRegistry& r) {
   RegistrySection s(r, "model");
-  r.add_choice("geometry", geometry, {"homogenised", "width resolved"},
-               "homogenised: constant width, the section-averaged one; width resolved: the "
-               "channel's width W(y) (sawtooth, steps at section ends, stagger, polylines).");
+  r.add_choice("geometry", geometry, {"width resolved", "homogenised"},
+               "width resolved: the channel's width W(y) (sawtooth, steps at section ends, "
+               "stagger, polylines), which agrees better with full DEM on every verified scene "
+               "(docs/coupling.md); homogenised: constant width, the section-averaged one.");
   r.add("cells per section", cells_per_section, "-", 1, 100000,
         "Q1 elements per section (the mesh has a node at every step and kink of W).");
   r.add("refinements", refinements, "-", 0, 12,

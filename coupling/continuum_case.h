@@ -15,7 +15,7 @@
 namespace ratchet {
 
 struct ContinuumModelParameters {
-  std::string geometry = "homogenised"; ///< homogenised | width resolved
+  std::string geometry = "width resolved"; ///< width resolved | homogenised
   int cells_per_section = 10;           ///< the benchmark's choice (docs/continuum.md)
   int refinements = 0;                  ///< global refinements: each halves every cell
   std::string initial_layers = "flat";  ///< flat | left half | jump

@@ -440,8 +440,10 @@ std::string VerifyJob::profiles_csv(const DemSide& dem, std::vector<double>& rms
                                  std::to_string(k) + " at y = " + format_number(f.y[k]) +
                                  ", the model's at " + format_number(model.y[k]));
       auto at = [&](const std::vector<double>& v) { return known ? v[k] : NAN; };
-      // h = volume per length over the model's width: a reference's over its own model's.
-      const double rescale = known && k < f.width.size() ? f.width[k] / model.width[k] : 1.0;
+      // h = volume per length over the model's width: a reference's over its own model's
+      // (the same width to the 8 digits a CSV holds is this one: no rescaling round-off).
+      const double ratio = known && k < f.width.size() ? f.width[k] / model.width[k] : 1.0;
+      const double rescale = std::abs(ratio - 1) <= 1e-7 ? 1.0 : ratio;
       auto per_width = [&](const std::vector<double>& v) { return at(v) * rescale; };
       sum_big += std::pow(model.h_big[k] - per_width(f.h_big), 2);
       sum_small += std::pow(model.h_small[k] - per_width(f.h_small), 2);

@@ -19,7 +19,8 @@ ratchet = sys.argv[1] if len(sys.argv) > 1 else "build/ratchet"
 # The paper's 60-degree channel: L_t = 125.575, H0 = (V_s + V_b) / area = 1.464, so
 # K g H0 / L_t = 0.01166.
 paper = ["grains/small count=5000", "grains/big count=1825", "channel/sections=5",
-         "channel/section length=25.115", "channel/lower width=14"]
+         "channel/section length=25.115", "channel/lower width=14",
+         "model/geometry=homogenised"]  # the numerics on the constant width; one case resolves it
 EXPECTED_TO_STOP = set()  # names of cases that must stop with a clear message
 push_scale = 0.01166
 

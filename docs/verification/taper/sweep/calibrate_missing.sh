@@ -87,4 +87,4 @@ cd "$(dirname "$0")"
   --set "shaking/small axial body force=0" \
   --set "shaking/big axial body force=0"
 
-# Then the same sweep with --set "design sweep/closure tables=docs/verification/taper/sweep/calibration-1/closures.csv,docs/verification/taper/sweep/calibration-2/closures.csv,docs/verification/taper/sweep/calibration-3/closures.csv,docs/verification/taper/sweep/calibration-4/closures.csv"
+# Then the same sweep with --set "design sweep/closure tables=/tmp/regen/taper/sweep/calibration-1/closures.csv,/tmp/regen/taper/sweep/calibration-2/closures.csv,/tmp/regen/taper/sweep/calibration-3/closures.csv,/tmp/regen/taper/sweep/calibration-4/closures.csv"
