@@ -97,7 +97,8 @@ def model_sigma(args, table, rpm, end_time, tag):
     out = os.path.join(args.out, f"model-{tag}-{rpm:g}")
     sets = CELL + ["closures/source=table", f"closures/table file={os.path.abspath(table)}",
                    f"shaking/frequency={rpm:g}", f"time/end time={end_time:.9g}",
-                   "model/earth pressure=per layer", "output/fields=false"]
+                   "model/earth pressure=per layer", "model/geometry=homogenised",
+                   "output/fields=false"]  # the study's numbers (docs/coupling.md) are homogenised
     cmd = [args.ratchet, "continuum", "--output-dir", out, "--force"]
     for s in sets:
         cmd += ["--set", s]

@@ -14,6 +14,7 @@ scene.
     cases/default/stall_remixing.py SOURCE_FOLDER OUTPUT_FOLDER
 """
 import csv
+import json
 import os
 import shutil
 import sys
@@ -26,7 +27,7 @@ def data_rows(path):
 
 
 def stall_diffusion(runs, rpm, layer):
-    force, other = ("force_big", "force_small") if layer == "big" else ("force_small", "force_big")
+    other = "force_small" if layer == "big" else "force_big"
     rows = [r for r in runs if float(r["frequency"]) == rpm and float(r["big_fill"]) == 1
             and float(r[other]) == 0]
     if len(rows) < 4:
@@ -36,8 +37,17 @@ def stall_diffusion(runs, rpm, layer):
     w = 1 / np.array([float(r["diffusion_" + layer + "_error"]) for r in rows]) ** 2
     a = np.vstack([np.ones_like(u), u, u * u]).T
     normal = (a * w[:, None]).T @ a
-    coefficients = np.linalg.solve(normal, (a * w[:, None]).T @ d)
-    return coefficients[0], np.sqrt(np.linalg.inv(normal)[0, 0])
+    if not (np.all(np.isfinite(w)) and np.all(np.isfinite(d)) and np.all(np.isfinite(u))):
+        sys.exit(f"{rpm:g} rpm, {layer} layer: a run's drift, D or D error is not a finite "
+                 "positive number")
+    try:
+        coefficients = np.linalg.solve(normal, (a * w[:, None]).T @ d)
+        error = np.sqrt(np.linalg.inv(normal)[0, 0])
+    except np.linalg.LinAlgError:
+        sys.exit(f"{rpm:g} rpm, {layer} layer: the drifts do not determine a quadratic")
+    if not coefficients[0] > 0:
+        sys.exit(f"{rpm:g} rpm, {layer} layer: D at stall = {coefficients[0]:.3g}, not positive")
+    return coefficients[0], error
 
 
 def replaced(path, columns):
@@ -50,6 +60,9 @@ def replaced(path, columns):
         cells = line.rstrip("\n").split(",")
         if header is None:
             header = cells
+            missing = [name for name in columns if name not in header]
+            if missing:
+                sys.exit(f"{path} has no column {', '.join(missing)}")
         else:
             for name, value in columns.items():
                 cells[header.index(name)] = "%.10g" % value(float(cells[0]))
@@ -76,8 +89,14 @@ def main():
             "diffusion_big_error": lambda n: stall[n, "big"][1],
             "diffusion_small_error": lambda n: stall[n, "small"][1]}),
     }
+    summary = json.load(open(os.path.join(source, "summary.json")))
+    summary["stall_diffusion"] = {
+        "from": source, "command": " ".join(sys.argv),
+        "note": "diffusion_big and diffusion_small are each layer's D at zero drift "
+                "(a diagnosis, not a calibration)"}
+    files["summary.json"] = json.dumps(summary, indent=2) + "\n"
     os.makedirs(target, exist_ok=True)
-    for name in ("parameters.prm", "summary.json", "runs.csv"):
+    for name in ("parameters.prm", "runs.csv"):
         shutil.copyfile(os.path.join(source, name), os.path.join(target, name + ".tmp"))
         os.replace(os.path.join(target, name + ".tmp"), os.path.join(target, name))
     for name, text in files.items():

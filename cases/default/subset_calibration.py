@@ -12,7 +12,9 @@ that calibration's cache gives its rows at 100 and 120 rpm byte for byte.) So a 
 thinned (one source) or extended by a calibration at further frequencies (more sources, whose
 parameters.prm must agree but for calibration/frequencies and the cache directory; each
 frequency is taken from the first source that has it). The run cost in summary.json is the
-sum of the kept runs' recorded costs. calibration.h5 is not written.
+sum of the kept runs' recorded costs. calibration.h5 is not written, and parameters.prm
+is the first source's, with its cache directory: a `ratchet calibrate` rerun of a merged
+folder finds that source's runs only.
 
     cases/default/subset_calibration.py SOURCE_FOLDER OUTPUT_FOLDER 80,90,100,110,120,130 [MORE_SOURCES ...]
 """
@@ -62,19 +64,24 @@ def calibration_section_setting(prm, pattern, source, name):
 
 
 def scene_of(prm, source):
-    """The parameters.prm with calibration/frequencies and its cache directory blanked: what
-    two sources of one table must share."""
+    """The subsection and set lines of a parameters.prm (values without their comments), with
+    calibration/frequencies and its cache directory blanked: what two sources of one table must
+    share (the documentation comments may differ between versions)."""
     for pattern, name in ((FREQUENCIES, "frequencies"), (CACHE, "cache directory")):
         m = calibration_section_setting(prm, pattern, source, name)
         prm = prm[: m.start()] + m.group(1) + prm[m.end():]
-    return prm
+    lines = (l.split("#")[0].strip() for l in prm.splitlines())
+    return [re.sub(r"\s+", " ", l) for l in lines if l]
 
 
 def main():
     if len(sys.argv) < 4:
         sys.exit(__doc__)
     sources, target = [sys.argv[1]] + sys.argv[4:], sys.argv[2]
-    keep = sorted(float(x) for x in sys.argv[3].split(","))
+    try:
+        keep = sorted({float(x) for x in sys.argv[3].split(",")})
+    except ValueError:
+        sys.exit(f"frequencies '{sys.argv[3]}': not a comma-separated list of numbers [rpm]")
     if any(os.path.abspath(s) == os.path.abspath(target) for s in sources):
         sys.exit("the output folder must not be a source")
     summaries = [json.load(open(os.path.join(s, "summary.json"))) for s in sources]

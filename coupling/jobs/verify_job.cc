@@ -94,7 +94,7 @@ DemSide VerifyJob::read_reference() {
   // Its settings, from its summary.json (older ones lack the kernel width and the pressure
   // window: those from its parameters.prm).
   VerificationParameters settings = verification_;
-  double cycles = 0;
+  double cycles = 0, runs_cycles = 0;
   try {
     const io::Json summary = io::read_json((fs::path(dir) / "summary.json").string());
     if (!summary.is_object() || !summary.contains("verification") ||
@@ -104,6 +104,10 @@ DemSide VerifyJob::read_reference() {
                            "has no verification)");
     const io::Json& v = summary["verification"];
     cycles = v.at("cycles").get<double>();
+    // A reference itself read at an earlier cycle of longer runs knows sigma_s alone.
+    runs_cycles = cycles;
+    if (v.contains("dem_reference_cycles") && v["dem_reference_cycles"].is_number())
+      runs_cycles = std::max(cycles, v["dem_reference_cycles"].get<double>());
     settings.seeds = v.at("seeds").get<int>();
     settings.averaging_cycles = v.at("averaging_cycles").get<double>();
     settings.pressure = v.at("pressure").get<bool>();
@@ -196,8 +200,8 @@ DemSide VerifyJob::read_reference() {
       throw ParameterError(at + "verification_runs.csv has " + std::to_string(runs) +
                            " runs, verification.csv " + std::to_string(f->sigma.seeds) + " seeds");
   }
-  if (!earlier) return side;
-  reference_cycles_ = cycles;
+  if (!earlier && runs_cycles == cycles) return side;
+  reference_cycles_ = runs_cycles;
   return shortened(side, cycles, static_cast<int>(std::lround(observed)));
 }
 
@@ -616,6 +620,9 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
     md << "# Calibrated model against full DEM\n\n"
        << "Closure table `" << table_path() << "`"
        << (prediction().smoothing.on() ? " smoothed in N (`closures_smoothed.csv`)" : "")
+       << "; model/geometry = " << continuum_case().model.geometry
+       << ", model/earth pressure = " << continuum_case().model.earth_pressure
+       << ", model/remixing = " << continuum_case().model.remixing
        << "; full DEM of its calibrated scene"
        << (referenced
                ? " (read back from the verification in `" + verification_.dem_reference + "`)"
@@ -680,7 +687,7 @@ Status VerifyJob::run(OutputFolder& out, const JobOptions& opt) {
             "L_s = "
          << number(section_length)
          << " d_s from y = 0; DEM: the final checkpoints, the seeds' mean; model: its profile). A "
-            "homogenised model's within part comes from its smooth profile alone (its slope across "
+            "model's within part comes from its smooth profile alone (its slope across "
             "each section); the DEM's also from the structure a section holds (grains heaped at "
             "its steps). The DEM's split is of the final snapshot, its centroids above are window "
             "means:\n\n"

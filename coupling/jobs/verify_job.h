@@ -56,7 +56,7 @@ private:
   /// frequencies, checked against it: the observation time, each run's cache key (its DEM
   /// inputs), every cycle and profile node present; its settings become verification_.
   /// A reference observed longer gives sigma_s at this observation time from its history
-  /// alone (shortened_reference). Throws ParameterError naming the parameter and what differs.
+  /// alone (`shortened`). Throws ParameterError naming the parameter and what differs.
   DemSide read_reference();
   void check_output_directory(const std::filesystem::path& dir) const override;
 

@@ -51,8 +51,9 @@ struct DemSide {
 DemSide read_dem_side(const std::string& folder);
 
 /// The DEM side of runs observed for `reference_cycles` as it is at an earlier whole cycle
-/// `cycles`: sigma_s there is its history's (the seeds' mean over that cycle and its error,
-/// exact for a one-cycle averaging window; the sd is the error times sqrt(seeds)), and its
+/// `cycles`: sigma_s there is its history's (the seeds' mean over that cycle and its error;
+/// for a one-cycle averaging window the runs' own value but for the sample at the cycle's
+/// start, which the history leaves out; the sd is the error times sqrt(seeds)), and its
 /// history ends there. What only the final checkpoints give (centroids, the separation
 /// split, the profiles, P' and kappa, each run's sigma_s) is not known then (NaN, no
 /// profile). Each run's cost is scaled to the cycles kept, cycles / reference_cycles of it.

@@ -411,7 +411,7 @@ TEST(VerifyJob, ComparesTheModelWithFullRunsAndFindsThemAgain) {
   for (const std::string& bad : std::vector<std::string>{
            "verification/dem reference=" + (dir / "nowhere").string(),     // no such folder
            "verification/dem reference=" + (dir / "calibration").string(), // not a verification
-           "prediction/observation cycles=0.5", // the reference compares at 1 cycle
+           "prediction/observation cycles=0.5", // not a whole cycle of its 1
            "sweep/frequencies=100, 105",        // 105 rpm is not in it
            "model/cells per section=20"}) {     // its profiles are at other nodes
     std::vector<std::string> b = referenced;
