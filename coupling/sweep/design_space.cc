@@ -24,7 +24,9 @@ void DesignSpaceParameters::declare(ParameterRegistry& r) {
   r.add_list("fills", fills, "-", 0.01, 10,
              "Grains per unit base area, as a factor on the case's; empty: 1.");
   r.add_list("size ratios", size_ratios, "-", 1, 4,
-             "Size ratios d_b/d_s; empty: grains/size ratio.");
+             "Size ratios d_b/d_s; empty: grains/size ratio. Each species keeps its volume per "
+             "base area (the big grains' count scales as 1/s_r^3), as the paper compares "
+             "mixtures of equal weights at one fill height.");
   r.add_choice("outside calibration", outside, {"error", "skip"},
                "Design points no calibration covers (frequency, taper angle outside the "
                "tables, or an offset, fill or size ratio no table was calibrated at): error: "
@@ -104,7 +106,10 @@ Experiment design_experiment(const Experiment& base, const Design& d) {
   }
   const double scale = area / base_area(base.channel) * d.fill;
   e.grains.small_count = static_cast<int>(std::lround(base.grains.small_count * scale));
-  e.grains.big_count = static_cast<int>(std::lround(base.grains.big_count * scale));
+  // Another size ratio keeps the big grains' volume (the paper compares mixtures of equal
+  // weights at a fill height in small diameters): their count scales as 1 / s_r^3.
+  const double big_volume = std::pow(base.grains.size_ratio / d.size_ratio, 3);
+  e.grains.big_count = static_cast<int>(std::lround(base.grains.big_count * scale * big_volume));
   return e;
 }
 

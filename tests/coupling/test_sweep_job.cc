@@ -62,6 +62,14 @@ TEST(DesignSpace, GrainsScaleWithTheBaseAreaAsThePaperScalesThem) {
   EXPECT_EQ(e.channel.layout, "staggered");
   EXPECT_EQ(e.channel.offset, 3);
   EXPECT_EQ(design_experiment(base, {60, 0, 1, 1.4, 5}).grains.big_count, 1825);
+  // Another size ratio keeps each species' volume: 1825 x 1.4^3 = 5008 small-grain volumes of
+  // big grains, at s_r = 1.86 in 1825 (1.4 / 1.86)^3 = 778.2 grains (778 whole); the small
+  // grains stay.
+  e = design_experiment(base, {60, 0, 1, 1.86, 5});
+  EXPECT_EQ(e.grains.small_count, 5000);
+  EXPECT_EQ(e.grains.big_count, 778);
+  EXPECT_NEAR(e.grains.big_count * std::pow(1.86, 3), 1825 * std::pow(1.4, 3),
+              0.5 * std::pow(1.86, 3));
 }
 
 TEST(DesignSpace, TheGridIsEveryCombinationAndRejectsFractionalSections) {
