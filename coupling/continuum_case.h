@@ -16,9 +16,9 @@ namespace ratchet {
 
 struct ContinuumModelParameters {
   std::string geometry = "width resolved"; ///< width resolved | homogenised
-  int cells_per_section = 10;           ///< the benchmark's choice (docs/continuum.md)
-  int refinements = 0;                  ///< global refinements: each halves every cell
-  std::string initial_layers = "flat";  ///< flat | left half | jump
+  int cells_per_section = 10;              ///< the benchmark's choice (docs/continuum.md)
+  int refinements = 0;                     ///< global refinements: each halves every cell
+  std::string initial_layers = "flat";     ///< flat | left half | jump
   /// own layer only | through the coupling (TwoLayerModel::set_remixing_through_coupling; the
   /// library's default is the gradient flow, the case's the remixing as it is measured)
   std::string remixing = "own layer only";
