@@ -14,7 +14,6 @@ scene as it reads the reference.
 """
 import json
 import os
-import shutil
 import sys
 
 SETTINGS = ("seeds", "cycles", "normal_stiffness", "steps_per_collision", "averaging_cycles",
@@ -72,12 +71,12 @@ def main():
         j["verification"].get("dem_seconds", 0) for j in summaries)
     summary["merged_from"] = {"folders": sources, "command": " ".join(sys.argv)}
     files["summary.json"] = json.dumps(summary, indent=2) + "\n"
+    files["parameters.prm"] = open(os.path.join(sources[0], "parameters.prm")).read()
     os.makedirs(target, exist_ok=True)
     for name, text in files.items():
         with open(os.path.join(target, name + ".tmp"), "w") as f:
             f.write(text)
         os.replace(os.path.join(target, name + ".tmp"), os.path.join(target, name))
-    shutil.copyfile(os.path.join(sources[0], "parameters.prm"), os.path.join(target, "parameters.prm"))
     print(f"{target}: {len(origin)} frequencies from {len(sources)} verification(s)")
 
 
